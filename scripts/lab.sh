@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Set everything up on a fresh machine, then start the web lab (extra arguments pass through).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+exec .venv/bin/rewardlab lab "$@"

@@ -1,0 +1,50 @@
+"""The ``rewardlab`` command: thin Typer shells over the library.
+
+Every command imports what it needs inside its body, so ``rewardlab --help`` stays
+instant. Errors the lab raises on purpose become one line on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import click
+import typer
+
+from rewardlab.cli import examples as _examples
+from rewardlab.cli import maps as _maps
+from rewardlab.errors import RewardLabError
+
+app = typer.Typer(
+    name="rewardlab",
+    help="A hands-on reinforcement-learning lab: rewards, penalties, Q-learning and a robot.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+app.command()(_maps.maps)
+app.command()(_maps.show)
+app.command()(_maps.solve)
+app.command()(_examples.examples)
+
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point of the ``rewardlab`` script."""
+    command = typer.main.get_command(app)
+    try:
+        command.main(args=argv, prog_name="rewardlab", standalone_mode=False)
+    except click.exceptions.Exit as done:
+        sys.exit(done.exit_code)
+    except click.exceptions.Abort:
+        sys.stderr.write("aborted\n")
+        sys.exit(130)
+    except click.ClickException as error:
+        sys.stderr.write(f"error: {error.format_message()}\n")
+        sys.exit(2)
+    except RewardLabError as error:
+        sys.stderr.write(f"error: {error}\n")
+        sys.exit(2)
+    except OSError as error:
+        sys.stderr.write(f"error: {error}\n")
+        sys.exit(2)

@@ -1,0 +1,51 @@
+"""Pieces every command shares: option types, JSON output, drawing grids with rich."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from typing import Annotated, Any
+
+import typer
+
+MapOption = Annotated[
+    str,
+    typer.Option("--map", "-m", help="A built-in map name (see `rewardlab maps`) or a map file."),
+]
+JsonFlag = Annotated[
+    bool, typer.Option("--json", help="Print one JSON object and nothing else on stdout.")
+]
+GammaOption = Annotated[float, typer.Option("--gamma", help="Discount factor γ in [0, 1].")]
+SeedOption = Annotated[int, typer.Option("--seed", help="Random seed: the same seed gives the same run.")]
+
+
+def _clean(value: Any) -> Any:
+    """Make ``value`` strict JSON: numpy scalars to Python, non-finite floats to null."""
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_clean(v) for v in value]
+    if hasattr(value, "tolist"):
+        return _clean(value.tolist())
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def print_json(payload: dict[str, Any]) -> None:
+    """Write ``payload`` as one JSON object on stdout."""
+    sys.stdout.write(json.dumps(_clean(payload), allow_nan=False) + "\n")
+
+
+def console() -> Any:
+    """A rich console on stdout (imported on demand: rich is not needed for ``--help``)."""
+    from rich.console import Console
+
+    return Console(highlight=False)
+
+
+def fail(message: str) -> typer.Exit:
+    """Print ``error: message`` as one line on stderr; raise the returned Exit(2)."""
+    sys.stderr.write(f"error: {message}\n")
+    return typer.Exit(code=2)

@@ -1,0 +1,79 @@
+"""Rich renderings of grid values and policies for the terminal."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from rewardlab.envs.gridworld import GridWorld
+from rewardlab.envs.layout import DANGER, GOAL, SMALL_GOAL, WALL
+from rewardlab.envs.lineworld import LineWorld
+from rewardlab.envs.maps import World
+from rewardlab.envs.render import SYMBOLS
+
+
+def _cell_kind(world: World, state: int) -> str | None:
+    if isinstance(world, GridWorld):
+        cell = world.layout.cell(state)
+        return cell if cell in (WALL, GOAL, SMALL_GOAL, DANGER) else None
+    if state == world.goal:
+        return GOAL
+    return DANGER if state == world.danger else None
+
+
+def _arrows(world: World) -> str:
+    return "←→" if isinstance(world, LineWorld) else "↑→↓←"
+
+
+def value_table(world: World, v: NDArray[np.float64], policy: Sequence[int | None], title: str) -> Any:
+    """A rich Table with one cell per grid cell: the value and the policy's arrow."""
+    from rich.table import Table
+
+    rows, cols = world.shape
+    table = Table(title=title, show_header=False, show_lines=True, padding=(0, 1))
+    for _ in range(cols):
+        table.add_column(justify="center", min_width=7)
+    arrows = _arrows(world)
+    scale = max(1e-9, float(np.max(np.abs(v))))
+    for r in range(rows):
+        cells = []
+        for c in range(cols):
+            state = r * cols + c
+            kind = _cell_kind(world, state)
+            if kind in (WALL, GOAL, SMALL_GOAL):
+                cells.append(SYMBOLS[kind])
+                continue
+            action = policy[state]
+            arrow = arrows[action] if action is not None else " "
+            colour = "green" if v[state] > 0 else "red" if v[state] < 0 else "white"
+            weight = "bold " if abs(v[state]) > 0.5 * scale else ""
+            mark = "⚠️ " if kind == DANGER else ""
+            cells.append(f"{mark}[{weight}{colour}]{v[state]:.2f}[/]\n{arrow}")
+        table.add_row(*cells)
+    return table
+
+
+def q_table(world: World, q: NDArray[np.float64], title: str = "Q-table") -> Any:
+    """A rich Table with one row per state and one column per action."""
+    from rich.table import Table
+
+    mdp = world.mdp()
+    table = Table(title=title)
+    table.add_column("state", justify="right")
+    table.add_column("cell")
+    for name in mdp.action_names:
+        table.add_column(name, justify="right")
+    terminal = mdp.terminal_mask
+    cols = world.shape[1]
+    for state in range(mdp.n_states):
+        if terminal[state]:
+            continue
+        best = q[state].max()
+        values = [
+            f"[bold]{x:.3f}[/]" if x == best else f"{x:.3f}" for x in q[state]
+        ]
+        table.add_row(str(state), f"({state // cols}, {state % cols})", *values)
+    return table

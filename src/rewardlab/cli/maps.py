@@ -1,0 +1,82 @@
+"""`maps`, `show` and `solve`: look at the built-in worlds and solve them exactly."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from rewardlab.cli._common import GammaOption, JsonFlag, MapOption, console, print_json
+
+
+def maps(as_json: JsonFlag = False) -> None:
+    """List the built-in maps and what each one teaches."""
+    from rewardlab.envs.maps import load_map, map_names, map_summary
+
+    entries = []
+    for name in map_names():
+        world = load_map(name)
+        rows, cols = world.shape
+        entries.append({"name": name, "rows": rows, "cols": cols, "summary": map_summary(name)})
+    if as_json:
+        print_json({"maps": entries})
+        return
+    from rich.table import Table
+
+    table = Table(title="Built-in maps")
+    for column in ("name", "size", "what it teaches"):
+        table.add_column(column)
+    for entry in entries:
+        table.add_row(entry["name"], f"{entry['rows']} × {entry['cols']}", entry["summary"])
+    console().print(table)
+
+
+def show(map_name: MapOption = "chapter", as_json: JsonFlag = False) -> None:
+    """Draw a map with its reward table."""
+    from rewardlab.envs.gridworld import GridWorld
+    from rewardlab.envs.maps import load_map
+    from rewardlab.envs.render import LEGEND
+
+    world = load_map(map_name)
+    rewards = world.rewards.as_dict()
+    if as_json:
+        text = world.layout.to_text() if isinstance(world, GridWorld) else None
+        print_json({"name": world.name, "shape": list(world.shape), "map": text, "rewards": rewards})
+        return
+    out = console()
+    out.print(f"[bold]{world.name}[/]  {world.shape[0]} × {world.shape[1]}")
+    out.print(world.render())
+    out.print(LEGEND)
+    shown = ("goal", "step", "wall", "danger")
+    out.print("rewards: " + "  ".join(f"{k} {rewards[k]:+g}" for k in shown))
+    if isinstance(world, GridWorld):
+        out.print(f"danger: {world.danger.value}  slip: {world.slip:g}  max steps: {world.max_steps}")
+
+
+def solve(
+    map_name: MapOption = "chapter",
+    gamma: GammaOption = 0.9,
+    method: Annotated[
+        str, typer.Option("--method", help="value-iteration or policy-iteration.")
+    ] = "value-iteration",
+    as_json: JsonFlag = False,
+) -> None:
+    """Solve MAP exactly and show the optimal values and policy."""
+    from rewardlab.cli.grids import value_table
+    from rewardlab.envs.maps import load_map
+    from rewardlab.errors import ConfigError
+    from rewardlab.planning import policy_iteration, value_iteration
+
+    planners = {"value-iteration": value_iteration, "policy-iteration": policy_iteration}
+    if method not in planners:
+        raise ConfigError(f"--method must be one of {', '.join(planners)}; got {method!r}")
+    world = load_map(map_name)
+    plan = planners[method](world, gamma=gamma)
+    if as_json:
+        print_json({"map": world.name, **plan.to_dict()})
+        return
+    out = console()
+    title = f"{world.name}: optimal values and policy (γ = {gamma:g}, {plan.iterations} sweeps)"
+    out.print(value_table(world, plan.v, plan.policy_list(), title))
+    start = world.start_state
+    out.print(f"value of the start state: [bold]{plan.v[start]:.4f}[/]")

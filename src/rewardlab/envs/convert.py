@@ -1,0 +1,66 @@
+"""Turn whatever a user hands us (a world, a map name, a Gymnasium env) into a TabularMDP."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from rewardlab.envs.mdp import TabularMDP, mdp_from_transitions
+from rewardlab.errors import ConfigError
+
+
+def has_model(env: Any) -> bool:
+    """Whether ``env`` carries a known model (ours, or a toy-text ``P`` table)."""
+    unwrapped = getattr(env, "unwrapped", env)
+    return hasattr(unwrapped, "mdp") or hasattr(unwrapped, "P")
+
+
+def as_mdp(model: Any) -> TabularMDP:
+    """The :class:`TabularMDP` behind ``model``.
+
+    Args:
+        model: a ``TabularMDP``; a rewardlab world (anything with ``.mdp()``); a map name
+            or path; a rewardlab Gymnasium env; or a Gymnasium toy-text env with a ``P``
+            table (FrozenLake, CliffWalking, Taxi).
+
+    Raises:
+        ConfigError: when ``model`` has no known model (use a learner's ``env.step`` loop).
+    """
+    if isinstance(model, TabularMDP):
+        return model
+    if isinstance(model, str):
+        from rewardlab.envs.maps import load_map
+
+        return load_map(model).mdp()
+    if callable(getattr(model, "mdp", None)):
+        mdp: TabularMDP = model.mdp()
+        return mdp
+    unwrapped = getattr(model, "unwrapped", None)
+    if isinstance(getattr(unwrapped, "mdp", None), TabularMDP):
+        return unwrapped.mdp  # type: ignore[union-attr]
+    if unwrapped is not None and hasattr(unwrapped, "P"):
+        return _from_toy_text(model, unwrapped)
+    raise ConfigError(
+        f"{type(model).__name__} has no known model: pass a TabularMDP, a map name, a "
+        "rewardlab world, or a Gymnasium env with a P table (FrozenLake, CliffWalking, Taxi)"
+    )
+
+
+def _from_toy_text(env: Any, unwrapped: Any) -> TabularMDP:
+    start = getattr(unwrapped, "initial_state_distrib", None)
+    shape = None
+    if hasattr(unwrapped, "nrow") and hasattr(unwrapped, "ncol"):
+        shape = (int(unwrapped.nrow), int(unwrapped.ncol))
+    elif isinstance(getattr(unwrapped, "shape", None), tuple):
+        shape = tuple(int(side) for side in unwrapped.shape)
+    spec = getattr(env, "spec", None)
+    name = spec.id if spec is not None else type(unwrapped).__name__
+    max_steps = spec.max_episode_steps if spec is not None else None
+    return mdp_from_transitions(
+        unwrapped.P,
+        start=None if start is None else np.asarray(start, dtype=np.float64),
+        name=name,
+        shape=shape,  # type: ignore[arg-type]
+        max_steps=max_steps,
+    )

@@ -1,0 +1,188 @@
+"""Built-in maps and :func:`load_map`, which finds a map by name or by file path."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from rewardlab.envs.gridworld import GridWorld
+from rewardlab.envs.layout import parse_layout
+from rewardlab.envs.lineworld import LineWorld
+from rewardlab.envs.rewards import DangerMode, Rewards
+from rewardlab.errors import LayoutError, MapNotFoundError
+
+World = GridWorld | LineWorld
+"""Anything :func:`load_map` returns."""
+
+
+@dataclass(frozen=True)
+class BuiltinMap:
+    """A named map with the settings it is meant to be played with."""
+
+    name: str
+    text: str
+    summary: str
+    """What the map is and what it teaches, in one sentence."""
+    settings: dict[str, Any] = field(default_factory=dict)
+
+
+BUILTIN_MAPS: dict[str, BuiltinMap] = {
+    m.name: m
+    for m in (
+        BuiltinMap(
+            "chapter",
+            """
+            S . . . .
+            . . X . .
+            . X . . .
+            . . . X .
+            . . . . G
+            """,
+            "The chapter's 5 × 5 robot world: start in a corner, goal in the far corner, "
+            "three danger cells.",
+        ),
+        BuiltinMap(
+            "classroom",
+            """
+            S . . . . . . .
+            . # # . # # . .
+            . . . . . . X .
+            . # # . # # . .
+            . . X . . . . .
+            . # # . # # . G
+            """,
+            "Activity 1: from the door (start) to the charging station (goal) between rows "
+            "of desks (walls), avoiding the wet floor (danger).",
+        ),
+        BuiltinMap(
+            "cliff",
+            """
+            . . . . . . . . . . . .
+            . . . . . . . . . . . .
+            . . . . . . . . . . . .
+            S X X X X X X X X X X G
+            """,
+            "Sutton & Barto's cliff walk (Example 6.6): −1 a move, −100 and back to the start "
+            "for stepping off the cliff.",
+            {
+                "rewards": Rewards(goal=-1.0, step=-1.0, wall=-1.0, danger=-100.0),
+                "danger": DangerMode.RESTART,
+                "max_steps": 1000,
+            },
+        ),
+        BuiltinMap(
+            "detour",
+            """
+            S . . . .
+            . . . . .
+            X X X X .
+            . . . . .
+            G . . . .
+            """,
+            "A short way through danger or a long way round: which is better depends on the "
+            "danger penalty and on γ.",
+        ),
+        BuiltinMap(
+            "two-goals",
+            """
+            . g . . . . .
+            S . . . . . G
+            . . . . . . .
+            """,
+            "A small goal (⭐ +2) close by and the real goal (🏁 +10) further away: a robot "
+            "that never explores settles for the small one.",
+        ),
+        BuiltinMap(
+            "maze",
+            """
+            S . # . . . .
+            . . # . # # .
+            . # # . . # .
+            . . . . # . .
+            # # . # # . #
+            . . . # . . .
+            . # . . . # G
+            """,
+            "A 7 × 7 maze: the reward arrives only at the end, so it takes many episodes to "
+            "travel back along the path.",
+        ),
+        BuiltinMap(
+            "slippery",
+            """
+            S . . .
+            . X . X
+            . . . X
+            X . . G
+            """,
+            "FrozenLake 4 × 4 in rewardlab's rules: the ice is slippery (a move goes sideways "
+            "2 times in 3), holes end the episode, only the goal pays (+1).",
+            {
+                "rewards": Rewards(goal=1.0, step=0.0, wall=0.0, danger=0.0),
+                "danger": DangerMode.END,
+                "slip": 2 / 3,
+            },
+        ),
+    )
+}
+
+LINE_MAPS: dict[str, tuple[str, dict[str, Any]]] = {
+    "line": ("The chapter's 1-D robot (8.13): positions 0–4, goal at 4.", {}),
+    "line-danger": (
+        "The 1-D robot of 8.10 with danger at position 2 (−10, the robot carries on).",
+        {"danger": 2},
+    ),
+}
+
+
+def map_names() -> list[str]:
+    """Every built-in map name, grid maps first."""
+    return [*BUILTIN_MAPS, *LINE_MAPS]
+
+
+def map_summary(name: str) -> str:
+    """One sentence about a built-in map."""
+    if name in LINE_MAPS:
+        return LINE_MAPS[name][0]
+    return BUILTIN_MAPS[name].summary
+
+
+def load_map(name_or_path: str | Path = "chapter", **settings: Any) -> World:
+    """Load a built-in map by name, or a map file by path.
+
+    Args:
+        name_or_path: a built-in name (see :func:`map_names`) or a path to a map file.
+        settings: overrides of the world's settings (``rewards``, ``slip``, ``danger``,
+            ``shaping``, ``max_steps``, …); ``None`` values are ignored.
+
+    Returns:
+        A :class:`GridWorld`, or a :class:`LineWorld` for the ``line`` maps.
+
+    Raises:
+        MapNotFoundError: the name is not built in and no such file exists.
+        LayoutError: the file's text breaks a map rule.
+    """
+    overrides = {key: value for key, value in settings.items() if value is not None}
+    name = str(name_or_path)
+    if name in LINE_MAPS:
+        return LineWorld(name=name, **{**LINE_MAPS[name][1], **overrides})
+    if name in BUILTIN_MAPS:
+        builtin = BUILTIN_MAPS[name]
+        return GridWorld(
+            layout=parse_layout(builtin.text), name=name, **{**builtin.settings, **overrides}
+        )
+    path = Path(name)
+    if not path.exists():
+        raise MapNotFoundError(
+            f"no built-in map or file named {name!r}; built-in maps are "
+            f"{', '.join(map_names())}, or give the path of a map file"
+        )
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise MapNotFoundError(f"cannot read map file {name!r}: {error}") from None
+    try:
+        layout = parse_layout(text)
+    except LayoutError as error:
+        raise LayoutError(f"{name}: {error}") from None
+    return GridWorld(layout=layout, name=path.stem, **overrides)

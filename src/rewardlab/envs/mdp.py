@@ -1,0 +1,189 @@
+"""The one model every environment compiles to: an explicit finite MDP.
+
+Outcomes are stored per ``[state, action, k]``: taking ``action`` in ``state`` leads to
+``next_state[s, a, k]`` with probability ``prob[s, a, k]``, paying ``reward[s, a, k]``;
+``terminated[s, a, k]`` says the episode ends there. Deterministic worlds have one outcome
+per pair (``k`` = 0), slippery ones three. Unused outcome slots have probability 0. No
+dense ``S × A × S`` tensor is ever built: memory grows with states × actions only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from enum import IntEnum
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from rewardlab.errors import ConfigError
+
+
+class Event(IntEnum):
+    """What one outcome means, so the lab can explain it."""
+
+    MOVE = 0
+    WALL = 1
+    DANGER = 2
+    GOAL = 3
+    STAY = 4
+    """A terminal or blocked state's self-loop: nothing happens."""
+
+    @property
+    def label(self) -> str:
+        return self.name.lower()
+
+
+@dataclass(frozen=True, eq=False)
+class TabularMDP:
+    """A finite MDP as outcome arrays shaped ``(n_states, n_actions, n_outcomes)``."""
+
+    next_state: NDArray[np.int64]
+    prob: NDArray[np.float64]
+    reward: NDArray[np.float64]
+    terminated: NDArray[np.bool_]
+    start: NDArray[np.float64]
+    """Start distribution over states, shape ``(n_states,)``; sums to 1."""
+    event: NDArray[np.int8] | None = None
+    """:class:`Event` code of each outcome, when the world knows it."""
+    slipped: NDArray[np.bool_] | None = None
+    """Whether each outcome is a slip away from the intended move."""
+    terminal: NDArray[np.bool_] | None = None
+    """States where an episode has already ended (goal cells): no action matters there."""
+    blocked: NDArray[np.bool_] | None = None
+    """States the agent can never occupy (wall cells)."""
+    shape: tuple[int, int] | None = None
+    """``(n_rows, n_cols)`` when the states are grid cells."""
+    action_names: tuple[str, ...] = ()
+    max_steps: int | None = None
+    """Steps after which an episode is truncated (never terminated)."""
+    name: str = "mdp"
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        shape = self.next_state.shape
+        if len(shape) != 3:
+            raise ConfigError(f"outcome arrays must be 3-D (state, action, k), got shape {shape}")
+        for name in ("prob", "reward", "terminated"):
+            if getattr(self, name).shape != shape:
+                raise ConfigError(f"{name} has shape {getattr(self, name).shape}, expected {shape}")
+        sums = self.prob.sum(axis=2)
+        if not np.allclose(sums, 1.0, atol=1e-9):
+            s, a = np.argwhere(~np.isclose(sums, 1.0, atol=1e-9))[0]
+            raise ConfigError(f"outcome probabilities of state {s}, action {a} sum to {sums[s, a]}")
+        if not np.isclose(self.start.sum(), 1.0):
+            raise ConfigError(f"the start distribution sums to {self.start.sum()}, not 1")
+        if not self.action_names:
+            object.__setattr__(self, "action_names", tuple(str(a) for a in range(shape[1])))
+        for array in (self.next_state, self.prob, self.reward, self.terminated, self.start):
+            array.setflags(write=False)
+
+    @property
+    def n_states(self) -> int:
+        return int(self.next_state.shape[0])
+
+    @property
+    def n_actions(self) -> int:
+        return int(self.next_state.shape[1])
+
+    @property
+    def n_outcomes(self) -> int:
+        return int(self.next_state.shape[2])
+
+    @property
+    def deterministic(self) -> bool:
+        return self.n_outcomes == 1
+
+    @property
+    def terminal_mask(self) -> NDArray[np.bool_]:
+        """States with nothing left to decide: terminal or blocked."""
+        mask = np.zeros(self.n_states, dtype=bool)
+        for extra in (self.terminal, self.blocked):
+            if extra is not None:
+                mask |= extra
+        return mask
+
+    @property
+    def start_state(self) -> int:
+        """The most likely start state (the only one on grid maps)."""
+        return int(np.argmax(self.start))
+
+    def expected_reward(self) -> NDArray[np.float64]:
+        """``r(s, a) = Σ_k p_k · r_k``, shape ``(n_states, n_actions)``."""
+        return np.asarray((self.prob * self.reward).sum(axis=2))
+
+
+def mdp_from_transitions(
+    table: Mapping[int, Mapping[int, Sequence[tuple[float, int, float, bool]]]],
+    *,
+    start: NDArray[np.float64] | None = None,
+    name: str = "gymnasium",
+    action_names: tuple[str, ...] = (),
+    shape: tuple[int, int] | None = None,
+    max_steps: int | None = None,
+) -> TabularMDP:
+    """Build a :class:`TabularMDP` from a Gymnasium toy-text ``P`` table.
+
+    ``table[s][a]`` is a list of ``(prob, next_state, reward, terminated)``, as in
+    FrozenLake, CliffWalking and Taxi. Outcomes with the same next state, reward and end
+    flag are merged, so FrozenLake's slippery moves need at most three slots.
+
+    Args:
+        table: the ``P`` table.
+        start: start distribution; uniform over all states when omitted.
+        name: a label for display.
+        action_names: names of the actions, for display.
+        shape: ``(n_rows, n_cols)`` when states are grid cells.
+        max_steps: the environment's time limit, if any.
+
+    Returns:
+        The same MDP as outcome arrays.
+    """
+    n_states = len(table)
+    n_actions = len(table[0])
+    merged: list[list[dict[tuple[int, float, bool], float]]] = []
+    for s in range(n_states):
+        row = []
+        for a in range(n_actions):
+            outcomes: dict[tuple[int, float, bool], float] = {}
+            for p, s2, r, ended in table[s][a]:
+                if p > 0:
+                    key = (int(s2), float(r), bool(ended))
+                    outcomes[key] = outcomes.get(key, 0.0) + float(p)
+            row.append(outcomes)
+        merged.append(row)
+    n_outcomes = max(len(outcomes) for row in merged for outcomes in row)
+    next_state = np.zeros((n_states, n_actions, n_outcomes), dtype=np.int64)
+    prob = np.zeros((n_states, n_actions, n_outcomes))
+    reward = np.zeros((n_states, n_actions, n_outcomes))
+    terminated = np.zeros((n_states, n_actions, n_outcomes), dtype=bool)
+    for s, row in enumerate(merged):
+        for a, outcomes in enumerate(row):
+            for k, ((s2, r, ended), p) in enumerate(outcomes.items()):
+                next_state[s, a, k], prob[s, a, k] = s2, p
+                reward[s, a, k], terminated[s, a, k] = r, ended
+            next_state[s, a, len(outcomes) :] = next_state[s, a, 0]
+    prob /= prob.sum(axis=2, keepdims=True)
+    if start is None:
+        start = np.full(n_states, 1.0 / n_states)
+    start = np.asarray(start, dtype=np.float64)
+    possible = prob > 0
+    absorbing = np.all((next_state == np.arange(n_states)[:, None, None]) | ~possible, axis=(1, 2))
+    terminal = absorbing & np.all(terminated | ~possible, axis=(1, 2))
+    # A state entered only by ending moves (CliffWalking's goal) is never acted in either.
+    ends_in = np.bincount(next_state[possible & terminated], minlength=n_states)
+    goes_on_in = np.bincount(next_state[possible & ~terminated], minlength=n_states)
+    terminal |= (ends_in > 0) & (goes_on_in == 0) & (start == 0)
+    return TabularMDP(
+        next_state=next_state,
+        prob=prob,
+        reward=reward,
+        terminated=terminated,
+        start=start,
+        terminal=terminal,
+        shape=shape,
+        action_names=action_names,
+        max_steps=max_steps,
+        name=name,
+    )

@@ -1,0 +1,1 @@
+"""The chapter as runnable material: its examples, activities, experiments and quiz."""

@@ -1,0 +1,110 @@
+"""Walking a greedy policy from the start: the learned path, with a cap and loop detection."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.planning.result import optimal_action_mask
+
+
+@dataclass(frozen=True)
+class Rollout:
+    """One greedy walk along the most likely outcome of each move."""
+
+    states: list[int]
+    """Visited states, starting with the start state."""
+    actions: list[int] = field(default_factory=list)
+    rewards: list[float] = field(default_factory=list)
+    events: list[str] = field(default_factory=list)
+    terminated: bool = False
+    reached_goal: bool = False
+    loop: bool = False
+    """The walk came back to a state it had already left: a deterministic greedy policy loops."""
+
+    @property
+    def steps(self) -> int:
+        return len(self.actions)
+
+    @property
+    def total_reward(self) -> float:
+        return float(sum(self.rewards))
+
+    def verdict(self) -> str:
+        """One sentence: where the walk ended and why."""
+        if self.reached_goal:
+            return f"reached the goal in {self.steps} steps (total reward {self.total_reward:+g})"
+        if self.terminated:
+            return f"the episode ended after {self.steps} steps without reaching the goal"
+        if self.loop:
+            return (
+                f"the greedy policy loops after {self.steps} steps (back at state "
+                f"{self.states[-1]}) and never reaches the goal: train longer or explore more"
+            )
+        return f"stopped at the step cap ({self.steps} steps) without reaching the goal"
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "path": self.states,
+            "actions": self.actions,
+            "rewards": self.rewards,
+            "events": self.events,
+            "steps": self.steps,
+            "total_reward": self.total_reward,
+            "reached_goal": self.reached_goal,
+            "loop": self.loop,
+            "verdict": self.verdict(),
+        }
+
+
+def greedy_rollout(
+    mdp: TabularMDP,
+    q: NDArray[np.float64],
+    *,
+    max_steps: int | None = None,
+    rng: np.random.Generator | None = None,
+) -> Rollout:
+    """Follow the greedy action of ``q`` from the start along each move's likeliest outcome.
+
+    Ties among equally good actions are broken with ``rng`` (the first one without it).
+    The walk stops at a terminal step, at ``max_steps`` (default: the MDP's time limit,
+    or ``4 × n_states``), or as soon as it returns to an earlier state, which for a
+    deterministic policy means it would loop forever.
+    """
+    cap = max_steps or mdp.max_steps or 4 * mdp.n_states
+    best = optimal_action_mask(q)
+    state = mdp.start_state
+    states, actions, rewards, events = [state], [], [], []
+    chosen: dict[int, int] = {}
+    seen = {state}
+    terminated = reached_goal = loop = False
+    while len(actions) < cap:
+        if state not in chosen:
+            candidates = np.flatnonzero(best[state])
+            chosen[state] = int(candidates[0] if rng is None else rng.choice(candidates))
+        action = chosen[state]
+        k = int(np.argmax(mdp.prob[state, action]))
+        next_state = int(mdp.next_state[state, action, k])
+        event = Event(int(mdp.event[state, action, k])) if mdp.event is not None else None
+        actions.append(action)
+        rewards.append(float(mdp.reward[state, action, k]))
+        events.append(event.label if event is not None else "")
+        states.append(next_state)
+        if mdp.terminated[state, action, k]:
+            terminated = True
+            if event is not None:
+                reached_goal = event is Event.GOAL
+            else:
+                # Without event labels, the goal is the best-paying way to end an episode.
+                reached_goal = rewards[-1] >= float(mdp.reward[mdp.terminated].max())
+            break
+        if next_state in seen:
+            loop = True
+            break
+        seen.add(next_state)
+        state = next_state
+    return Rollout(states, actions, rewards, events, terminated, reached_goal, loop)
