@@ -4,6 +4,8 @@ Importing the package registers the Gymnasium ids ``rewardlab/GridWorld-v0`` and
 ``rewardlab/LineWorld-v0``.
 """
 
+from rewardlab.agents import TDConfig, TrainResult, train
+from rewardlab.agents.saving import load_run, save_run
 from rewardlab.envs import (
     Action,
     DangerMode,
@@ -43,11 +45,16 @@ __all__ = [
     "Rewards",
     "RunFileError",
     "Shaping",
+    "TDConfig",
     "TabularMDP",
+    "TrainResult",
     "__version__",
     "load_map",
+    "load_run",
     "policy_evaluation",
     "policy_iteration",
+    "save_run",
+    "train",
     "value_iteration",
 ]
 

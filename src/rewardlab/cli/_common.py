@@ -17,7 +17,9 @@ JsonFlag = Annotated[
     bool, typer.Option("--json", help="Print one JSON object and nothing else on stdout.")
 ]
 GammaOption = Annotated[float, typer.Option("--gamma", help="Discount factor γ in [0, 1].")]
-SeedOption = Annotated[int, typer.Option("--seed", help="Random seed: the same seed gives the same run.")]
+SeedOption = Annotated[
+    int, typer.Option("--seed", help="Random seed: the same seed gives the same run.")
+]
 
 
 def _clean(value: Any) -> Any:

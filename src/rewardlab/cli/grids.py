@@ -28,7 +28,9 @@ def _arrows(world: World) -> str:
     return "←→" if isinstance(world, LineWorld) else "↑→↓←"
 
 
-def value_table(world: World, v: NDArray[np.float64], policy: Sequence[int | None], title: str) -> Any:
+def value_table(
+    world: World, v: NDArray[np.float64], policy: Sequence[int | None], title: str
+) -> Any:
     """A rich Table with one cell per grid cell: the value and the policy's arrow."""
     from rich.table import Table
 
@@ -72,8 +74,6 @@ def q_table(world: World, q: NDArray[np.float64], title: str = "Q-table") -> Any
         if terminal[state]:
             continue
         best = q[state].max()
-        values = [
-            f"[bold]{x:.3f}[/]" if x == best else f"{x:.3f}" for x in q[state]
-        ]
+        values = [f"[bold]{x:.3f}[/]" if x == best else f"{x:.3f}" for x in q[state]]
         table.add_row(str(state), f"({state // cols}, {state % cols})", *values)
     return table

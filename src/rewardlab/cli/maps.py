@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -13,7 +13,7 @@ def maps(as_json: JsonFlag = False) -> None:
     """List the built-in maps and what each one teaches."""
     from rewardlab.envs.maps import load_map, map_names, map_summary
 
-    entries = []
+    entries: list[dict[str, Any]] = []
     for name in map_names():
         world = load_map(name)
         rows, cols = world.shape
@@ -41,7 +41,9 @@ def show(map_name: MapOption = "chapter", as_json: JsonFlag = False) -> None:
     rewards = world.rewards.as_dict()
     if as_json:
         text = world.layout.to_text() if isinstance(world, GridWorld) else None
-        print_json({"name": world.name, "shape": list(world.shape), "map": text, "rewards": rewards})
+        print_json(
+            {"name": world.name, "shape": list(world.shape), "map": text, "rewards": rewards}
+        )
         return
     out = console()
     out.print(f"[bold]{world.name}[/]  {world.shape[0]} × {world.shape[1]}")
@@ -50,7 +52,9 @@ def show(map_name: MapOption = "chapter", as_json: JsonFlag = False) -> None:
     shown = ("goal", "step", "wall", "danger")
     out.print("rewards: " + "  ".join(f"{k} {rewards[k]:+g}" for k in shown))
     if isinstance(world, GridWorld):
-        out.print(f"danger: {world.danger.value}  slip: {world.slip:g}  max steps: {world.max_steps}")
+        out.print(
+            f"danger: {world.danger.value}  slip: {world.slip:g}  max steps: {world.max_steps}"
+        )
 
 
 def solve(

@@ -37,8 +37,9 @@ def as_mdp(model: Any) -> TabularMDP:
         mdp: TabularMDP = model.mdp()
         return mdp
     unwrapped = getattr(model, "unwrapped", None)
-    if isinstance(getattr(unwrapped, "mdp", None), TabularMDP):
-        return unwrapped.mdp  # type: ignore[union-attr]
+    inner = getattr(unwrapped, "mdp", None)
+    if isinstance(inner, TabularMDP):
+        return inner
     if unwrapped is not None and hasattr(unwrapped, "P"):
         return _from_toy_text(model, unwrapped)
     raise ConfigError(
@@ -49,11 +50,11 @@ def as_mdp(model: Any) -> TabularMDP:
 
 def _from_toy_text(env: Any, unwrapped: Any) -> TabularMDP:
     start = getattr(unwrapped, "initial_state_distrib", None)
-    shape = None
+    shape: tuple[int, int] | None = None
     if hasattr(unwrapped, "nrow") and hasattr(unwrapped, "ncol"):
         shape = (int(unwrapped.nrow), int(unwrapped.ncol))
-    elif isinstance(getattr(unwrapped, "shape", None), tuple):
-        shape = tuple(int(side) for side in unwrapped.shape)
+    elif isinstance(getattr(unwrapped, "shape", None), tuple) and len(unwrapped.shape) == 2:
+        shape = (int(unwrapped.shape[0]), int(unwrapped.shape[1]))
     spec = getattr(env, "spec", None)
     name = spec.id if spec is not None else type(unwrapped).__name__
     max_steps = spec.max_episode_steps if spec is not None else None
@@ -61,6 +62,6 @@ def _from_toy_text(env: Any, unwrapped: Any) -> TabularMDP:
         unwrapped.P,
         start=None if start is None else np.asarray(start, dtype=np.float64),
         name=name,
-        shape=shape,  # type: ignore[arg-type]
+        shape=shape,
         max_steps=max_steps,
     )

@@ -52,9 +52,14 @@ class GridWorld:
             raise ConfigError(f"slip must be in [0, 1), got {self.slip!r}", field="slip")
         if not 0.0 <= self.shaping_gamma <= 1.0:
             raise ConfigError(
-                f"shaping_gamma must be in [0, 1], got {self.shaping_gamma!r}", field="shaping_gamma"
+                f"shaping_gamma must be in [0, 1], got {self.shaping_gamma!r}",
+                field="shaping_gamma",
             )
-        if isinstance(self.max_steps, bool) or not isinstance(self.max_steps, int) or self.max_steps < 1:
+        if (
+            isinstance(self.max_steps, bool)
+            or not isinstance(self.max_steps, int)
+            or self.max_steps < 1
+        ):
             raise ConfigError(
                 f"max_steps must be a whole number ≥ 1, got {self.max_steps!r}", field="max_steps"
             )
@@ -116,8 +121,8 @@ class GridWorld:
             closer = before is not None and after is not None and after < before
             return self.rewards.closer if closer else 0.0
         # Terminal states have potential 0, which keeps the optimal policy unchanged.
-        after = 0.0 if terminated else self._potential(next_state)
-        return self.shaping_gamma * after - self._potential(state)
+        potential_after = 0.0 if terminated else self._potential(next_state)
+        return self.shaping_gamma * potential_after - self._potential(state)
 
     def _outcome(self, state: int, move: Action) -> tuple[int, float, bool, Event]:
         """Where ``move`` from ``state`` leads: next state, reward, terminated, event."""

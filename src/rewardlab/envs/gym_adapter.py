@@ -35,10 +35,10 @@ def describe(event: Event, reward: float, slipped: bool = False) -> str:
     return f"{text}: {reward:+g}"
 
 
-class TabularEnv(gym.Env[int, int]):
+class TabularEnv(gym.Env[Any, Any]):
     """A Gymnasium env that samples a rewardlab world's MDP."""
 
-    metadata = {"render_modes": ["ansi"], "render_fps": 4}
+    metadata = {"render_modes": ["ansi"], "render_fps": 4}  # noqa: RUF012 - Gymnasium reads it
 
     def __init__(self, world: World, render_mode: str | None = None) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -49,8 +49,8 @@ class TabularEnv(gym.Env[int, int]):
         self.world = world
         self.mdp = world.mdp()
         self.render_mode = render_mode
-        self.observation_space = spaces.Discrete(self.mdp.n_states)
-        self.action_space = spaces.Discrete(self.mdp.n_actions)
+        self.observation_space: spaces.Space[Any] = spaces.Discrete(self.mdp.n_states)
+        self.action_space: spaces.Space[Any] = spaces.Discrete(self.mdp.n_actions)
         self._cumulative_prob = np.cumsum(self.mdp.prob, axis=2)
         self.state = self.mdp.start_state
         self.steps = 0
@@ -60,8 +60,10 @@ class TabularEnv(gym.Env[int, int]):
     ) -> tuple[int, dict[str, Any]]:
         super().reset(seed=seed)
         start = self.mdp.start
-        self.state = int(self.np_random.choice(len(start), p=start)) if start.max() < 1 else int(
-            np.argmax(start)
+        self.state = (
+            int(self.np_random.choice(len(start), p=start))
+            if start.max() < 1
+            else int(np.argmax(start))
         )
         self.steps = 0
         return self.state, {"prob": 1.0}
@@ -94,7 +96,7 @@ class TabularEnv(gym.Env[int, int]):
         }
         return next_state, reward, terminated, truncated, info
 
-    def render(self) -> str | None:  # type: ignore[override]
+    def render(self) -> str | None:
         if self.render_mode == "ansi":
             return self.world.render(self.state)
         return None
@@ -105,7 +107,7 @@ class GridWorldEnv(TabularEnv):
 
     def __init__(
         self,
-        map: str = "chapter",  # noqa: A002 - the public keyword DESIGN.md names
+        map: str = "chapter",
         *,
         rewards: Any = None,
         slip: float | None = None,
@@ -114,9 +116,13 @@ class GridWorldEnv(TabularEnv):
         max_steps: int | None = None,
         render_mode: str | None = None,
     ) -> None:
-        settings = dict(rewards=rewards, slip=slip, danger=danger, shaping=shaping, max_steps=max_steps)
+        settings = dict(
+            rewards=rewards, slip=slip, danger=danger, shaping=shaping, max_steps=max_steps
+        )
         if "\n" in map:
-            world: World = GridWorld.from_text(map, **{k: v for k, v in settings.items() if v is not None})
+            world: World = GridWorld.from_text(
+                map, **{k: v for k, v in settings.items() if v is not None}
+            )
         else:
             world = load_map(map, **settings)
         if not isinstance(world, GridWorld):
@@ -137,7 +143,9 @@ class LineWorldEnv(TabularEnv):
         max_steps: int = 100,
         render_mode: str | None = None,
     ) -> None:
-        settings: dict[str, Any] = dict(n_states=n_states, goal=goal, danger=danger, max_steps=max_steps)
+        settings: dict[str, Any] = dict(
+            n_states=n_states, goal=goal, danger=danger, max_steps=max_steps
+        )
         if rewards is not None:
             settings["rewards"] = rewards
         super().__init__(LineWorld(**settings), render_mode)

@@ -140,7 +140,9 @@ def parse_layout(text: str, *, max_side: int = MAX_SIDE, min_side: int = 1) -> L
             raise LayoutError(
                 f"the map has {size} {side}; allowed are {min_side} to {max_side} {side}"
             )
-    starts = [(r, c) for r, line in enumerate(rows, 1) for c, ch in enumerate(line, 1) if ch == START]
+    starts = [
+        (r, c) for r, line in enumerate(rows, 1) for c, ch in enumerate(line, 1) if ch == START
+    ]
     if not starts:
         raise LayoutError("the map has no start; mark exactly one cell with 'S'")
     if len(starts) > 1:

@@ -39,7 +39,9 @@ def draw_grid(
             state = layout.state(row, col)
             if state == robot:
                 cells.append(ROBOT)
-            elif policy is not None and char in (EMPTY, START, DANGER) and policy[state] is not None:
+            elif (
+                policy is not None and char in (EMPTY, START, DANGER) and policy[state] is not None
+            ):
                 cells.append(arrows[policy[state]] + " ")  # type: ignore[index]
             else:
                 cells.append(SYMBOLS[char])

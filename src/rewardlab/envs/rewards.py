@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from enum import Enum
+from enum import StrEnum
 from typing import Any
 
 from rewardlab.errors import ConfigError
 
 
-class DangerMode(str, Enum):
+class DangerMode(StrEnum):
     """What happens after the robot steps into a danger cell."""
 
     CONTINUE = "continue"
@@ -21,7 +21,7 @@ class DangerMode(str, Enum):
     """The robot is sent back to the start (Sutton & Barto's cliff walk)."""
 
 
-class Shaping(str, Enum):
+class Shaping(StrEnum):
     """Optional extra reward for moving closer to the goal (chapter 8.4)."""
 
     NONE = "none"
@@ -44,7 +44,7 @@ class Rewards:
     danger: float = -10.0
     """Entering a danger cell."""
     small_goal: float = 2.0
-    """Reaching a small goal cell (``g`` in map text), for maps with two goals of different value."""
+    """Reaching a small goal cell (``g`` in map text), for maps with two goals of unequal value."""
     closer: float = 1.0
     """Size of the shaping bonus for moving closer to the goal (used only with shaping)."""
 
@@ -79,7 +79,7 @@ def parse_choice(enum: type[DangerMode] | type[Shaping], value: object, field: s
     if isinstance(value, enum):
         return value
     try:
-        return enum(value)
+        return enum(str(value))
     except ValueError:
         choices = ", ".join(member.value for member in enum)
         raise ConfigError(f"{field} must be one of {choices}; got {value!r}", field=field) from None

@@ -90,7 +90,7 @@ EXAMPLES: dict[str, Example] = {
             "8.10",
             "8.10",
             "Simple grid reward logic",
-            '''# Simple reinforcement learning style reward system
+            """# Simple reinforcement learning style reward system
 
 robot_position = 0
 goal_position = 4
@@ -117,7 +117,7 @@ for action in actions:
     print("Reward:", reward)
     print("Total Reward:", total_reward)
     print("-----")
-''',
+""",
             "Robot moved to position: 1 | Reward: -1\n"
             "Robot entered danger | Reward: -10\n"
             "Robot moved to position: 3 | Reward: -1\n"

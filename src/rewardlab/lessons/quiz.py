@@ -41,7 +41,7 @@ QUESTIONS: tuple[Question, ...] = (
         "Reinforcement Learning learns through rewards and penalties.",
         TRUE_FALSE,
         0,
-        "RL learns from the consequences of its actions: rewards and penalties, not labelled answers.",
+        "RL learns from the consequences of its actions (rewards and penalties), not from labels.",
     ),
     Question(
         "q2",
@@ -170,7 +170,9 @@ def grade(answers: Mapping[str, int | None]) -> Grade:
     for question_id, choice in answers.items():
         q = question(question_id)
         if choice is not None and not (
-            isinstance(choice, int) and not isinstance(choice, bool) and 0 <= choice < len(q.options)
+            isinstance(choice, int)
+            and not isinstance(choice, bool)
+            and 0 <= choice < len(q.options)
         ):
             raise ConfigError(
                 f"answer to {question_id} must be an option index 0 to {len(q.options) - 1} "

@@ -78,7 +78,10 @@ def greedy_rollout(
     cap = max_steps or mdp.max_steps or 4 * mdp.n_states
     best = optimal_action_mask(q)
     state = mdp.start_state
-    states, actions, rewards, events = [state], [], [], []
+    states: list[int] = [state]
+    actions: list[int] = []
+    rewards: list[float] = []
+    events: list[str] = []
     chosen: dict[int, int] = {}
     seen = {state}
     terminated = reached_goal = loop = False

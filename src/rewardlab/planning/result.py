@@ -49,7 +49,9 @@ class PlanResult:
         }
 
 
-def optimal_action_mask(q: NDArray[np.float64], tolerance: float = TIE_TOLERANCE) -> NDArray[np.bool_]:
+def optimal_action_mask(
+    q: NDArray[np.float64], tolerance: float = TIE_TOLERANCE
+) -> NDArray[np.bool_]:
     """Actions whose value is within ``tolerance`` (relative to scale) of the best."""
     best = q.max(axis=1, keepdims=True)
     scale = np.maximum(1.0, np.abs(best))
@@ -58,6 +60,6 @@ def optimal_action_mask(q: NDArray[np.float64], tolerance: float = TIE_TOLERANCE
 
 def greedy_policy(q: NDArray[np.float64], mdp: TabularMDP) -> NDArray[np.int64]:
     """First best action per state, −1 where the state is terminal or a wall."""
-    policy = np.argmax(optimal_action_mask(q), axis=1).astype(np.int64)
+    policy: NDArray[np.int64] = np.argmax(optimal_action_mask(q), axis=1).astype(np.int64)
     policy[mdp.terminal_mask] = -1
     return policy

@@ -110,7 +110,9 @@ def policy_evaluation(
         if delta <= tolerance:
             q = q_from_v(mdp, v, gamma)
             q[terminal] = 0.0
-            return PlanResult(v, q, greedy_policy(q, mdp), gamma, iteration, "policy_evaluation", mdp)
+            return PlanResult(
+                v, q, greedy_policy(q, mdp), gamma, iteration, "policy_evaluation", mdp
+            )
     raise ConvergenceError(
         f"policy evaluation did not converge in {max_iterations} sweeps with gamma={gamma}; "
         "the policy may never reach the end (lower gamma)"

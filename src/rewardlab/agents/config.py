@@ -1,0 +1,102 @@
+"""One hyper-parameter config shared by every tabular learner, checked on creation."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from rewardlab.errors import ConfigError
+
+ALGORITHMS = ("q_learning", "sarsa", "expected_sarsa", "double_q", "monte_carlo")
+SCHEDULES = ("constant", "linear", "exponential", "random", "softmax")
+
+
+def algorithm_name(name: str) -> str:
+    """Normalise ``Q-learning``/``q-learning``/``q_learning`` to ``q_learning``."""
+    key = str(name).strip().lower().replace("-", "_").replace(" ", "_")
+    aliases = {
+        "q": "q_learning",
+        "qlearning": "q_learning",
+        "double_q_learning": "double_q",
+        "mc": "monte_carlo",
+        "expected": "expected_sarsa",
+    }
+    key = aliases.get(key, key)
+    if key not in ALGORITHMS:
+        choices = ", ".join(a.replace("_", "-") for a in ALGORITHMS)
+        raise ConfigError(f"unknown algorithm {name!r}; choose one of {choices}", field="algo")
+    return key
+
+
+@dataclass(frozen=True, kw_only=True)
+class TDConfig:
+    """Hyper-parameters shared by the tabular learners."""
+
+    episodes: int = 500
+    """Training episodes (chapter 8.15: too few and the agent may not learn enough)."""
+    alpha: float = 0.1
+    """Learning rate α in (0, 1]: how far each update moves Q(s, a) toward its target."""
+    gamma: float = 0.9
+    """Discount factor γ in [0, 1]: how much future rewards count."""
+    epsilon: float = 0.1
+    """Exploration rate ε in [0, 1]: the chance of trying a random action (8.6)."""
+    schedule: str = "constant"
+    """How ε changes over training: constant, linear, exponential, random or softmax."""
+    epsilon_min: float = 0.01
+    """The floor that the linear and exponential schedules decay to."""
+    decay_fraction: float = 0.8
+    """Share of the episodes over which a decaying ε reaches its floor."""
+    temperature: float = 1.0
+    """Softmax temperature τ > 0: high τ explores, low τ exploits."""
+    max_steps: int | None = None
+    """Step cap per episode; ``None`` takes the environment's time limit (or 100)."""
+    q_init: float = 0.0
+    """Initial value of every Q-table entry."""
+
+    def __post_init__(self) -> None:
+        _whole(self.episodes, "episodes", 1)
+        _number(self.alpha, "alpha")
+        if not 0.0 < self.alpha <= 1.0:
+            raise ConfigError(f"alpha must be in (0, 1], got {self.alpha!r}", field="alpha")
+        for name in ("gamma", "epsilon", "epsilon_min"):
+            value = _number(getattr(self, name), name)
+            if not 0.0 <= value <= 1.0:
+                raise ConfigError(f"{name} must be in [0, 1], got {value!r}", field=name)
+        if self.epsilon_min > self.epsilon and self.schedule in ("linear", "exponential"):
+            raise ConfigError(
+                f"epsilon_min ({self.epsilon_min}) must not exceed epsilon ({self.epsilon}) "
+                "for a decaying schedule",
+                field="epsilon_min",
+            )
+        if self.schedule not in SCHEDULES:
+            raise ConfigError(
+                f"unknown schedule {self.schedule!r}; choose one of {', '.join(SCHEDULES)}",
+                field="schedule",
+            )
+        if not 0.0 < _number(self.decay_fraction, "decay_fraction") <= 1.0:
+            raise ConfigError(
+                f"decay_fraction must be in (0, 1], got {self.decay_fraction!r}",
+                field="decay_fraction",
+            )
+        if _number(self.temperature, "temperature") <= 0.0:
+            raise ConfigError(
+                f"temperature must be > 0, got {self.temperature!r}", field="temperature"
+            )
+        if self.max_steps is not None:
+            _whole(self.max_steps, "max_steps", 1)
+        _number(self.q_init, "q_init")
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def _number(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ConfigError(f"{name} must be a finite number, got {value!r}", field=name)
+    return float(value)
+
+
+def _whole(value: Any, name: str, minimum: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise ConfigError(f"{name} must be a whole number ≥ {minimum}, got {value!r}", field=name)

@@ -1,0 +1,211 @@
+"""What a training run returns: the Q-table, the learning curves and what they add up to."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from rewardlab.agents.config import TDConfig
+from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.errors import ConvergenceError
+from rewardlab.planning.paths import Rollout, greedy_rollout
+from rewardlab.planning.result import greedy_policy, optimal_action_mask
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """How the greedy policy does over fresh episodes."""
+
+    episodes: int
+    success_rate: float
+    mean_return: float
+    mean_length: float
+
+    def to_dict(self) -> dict[str, float]:
+        return {
+            "episodes": self.episodes,
+            "success_rate": self.success_rate,
+            "mean_return": self.mean_return,
+            "mean_length": self.mean_length,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class TrainResult:
+    """One training run: the learned ``q`` (shape ``(n_states, n_actions)``) and its curves."""
+
+    algo: str
+    config: TDConfig
+    seed: int
+    backend: str
+    """Which engine ran: ``python``, ``numba`` or ``gym-step`` (a model-free env.step loop)."""
+    seconds: float
+    q: NDArray[np.float64]
+    returns: NDArray[np.float64]
+    """Undiscounted return of each training episode."""
+    lengths: NDArray[np.int64]
+    epsilons: NDArray[np.float64]
+    """The ε each episode used (0 for softmax)."""
+    successes: NDArray[np.bool_]
+    """Whether each training episode reached the goal."""
+    explored: NDArray[np.int64]
+    """How many steps of each episode explored rather than exploited."""
+    mdp: TabularMDP | None = None
+    """The environment's model, when it is known."""
+    env_name: str = ""
+    trace: list[dict[str, Any]] = field(default_factory=list)
+    """The first recorded single updates, with their arithmetic."""
+    world: Any = None
+    """The rewardlab world trained on, when there was one (so a saved run can rebuild it)."""
+
+    @property
+    def steps(self) -> int:
+        """Environment steps taken in training."""
+        return int(self.lengths.sum())
+
+    @property
+    def policy(self) -> list[int | None]:
+        """The greedy action per state (``None`` where the state is terminal or a wall)."""
+        if self.mdp is None:
+            return [int(a) for a in np.argmax(self.q, axis=1)]
+        return [None if a < 0 else int(a) for a in greedy_policy(self.q, self.mdp)]
+
+    @cached_property
+    def path(self) -> Rollout | None:
+        """The greedy walk from the start (ties broken with a generator seeded from ``seed``)."""
+        if self.mdp is None:
+            return None
+        rng = np.random.default_rng(np.random.SeedSequence(self.seed).spawn(2)[1])
+        return greedy_rollout(self.mdp, self.q, rng=rng)
+
+    @cached_property
+    def optimal(self) -> bool | None:
+        """Whether the greedy policy is as good as value iteration's (``None`` without a model)."""
+        if self.mdp is None:
+            return None
+        return greedy_is_optimal(self.mdp, self.q, self.config.gamma, self.path)
+
+    def policy_agreement(self) -> float | None:
+        """Share of decision states whose greedy action is among the optimal ones."""
+        if self.mdp is None:
+            return None
+        from rewardlab.planning import value_iteration
+
+        best = value_iteration(self.mdp, gamma=self.config.gamma).optimal_actions()
+        states = np.flatnonzero(~self.mdp.terminal_mask)
+        chosen = optimal_action_mask(self.q)[states]
+        agree = np.any(chosen & best[states], axis=1) & (chosen.sum(axis=1) == 1)
+        return float(agree.mean())
+
+    def evaluate(self, episodes: int = 100, *, seed: int = 0) -> Evaluation:
+        """Run the greedy policy (no exploration, random tie-breaks) for fresh episodes."""
+        if self.mdp is None:
+            raise ConvergenceError("evaluation needs the environment's model; this run has none")
+        return evaluate_greedy(
+            self.mdp, self.q, episodes=episodes, seed=seed, max_steps=self.config.max_steps
+        )
+
+    def to_dict(self, *, evaluation_episodes: int = 100) -> dict[str, Any]:
+        """DESIGN.md's JSON fields plus how the run went."""
+        payload: dict[str, Any] = {
+            "env": self.env_name,
+            "algo": self.algo,
+            "seed": self.seed,
+            "backend": self.backend,
+            "seconds": self.seconds,
+            "steps": self.steps,
+            "episodes": len(self.returns),
+            "config": self.config.as_dict(),
+            "q": self.q.tolist(),
+            "returns": self.returns.tolist(),
+            "lengths": self.lengths.tolist(),
+            "epsilons": self.epsilons.tolist(),
+            "successes": self.successes.tolist(),
+            "explored": self.explored.tolist(),
+            "policy": self.policy,
+            "path": None,
+            "success_rate": None,
+            "mean_return": None,
+            "optimal": self.optimal,
+        }
+        if self.mdp is not None and self.path is not None:
+            payload["path"] = self.path.states
+            payload["rollout"] = self.path.to_dict()
+            evaluation = self.evaluate(evaluation_episodes)
+            payload["success_rate"] = evaluation.success_rate
+            payload["mean_return"] = evaluation.mean_return
+        if self.trace:
+            payload["trace"] = self.trace
+        return payload
+
+
+def greedy_is_optimal(
+    mdp: TabularMDP, q: NDArray[np.float64], gamma: float, path: Rollout | None = None
+) -> bool:
+    """Does acting greedily on ``q`` earn the optimal expected discounted return from the start?"""
+    from rewardlab.planning import policy_evaluation, value_iteration
+
+    best = value_iteration(mdp, gamma=gamma)
+    optimum = float(mdp.start @ best.v)
+    scale = max(1.0, abs(optimum))
+    if mdp.deterministic and path is not None and mdp.start.max() == 1.0:
+        if not path.terminated:
+            return False
+        achieved = sum(r * gamma**t for t, r in enumerate(path.rewards))
+        return abs(achieved - optimum) <= 1e-6 * scale
+    try:
+        value = policy_evaluation(mdp, greedy_policy(q, mdp), gamma=gamma, max_iterations=20_000)
+    except ConvergenceError:
+        return False
+    return abs(float(mdp.start @ value.v) - optimum) <= 1e-4 * scale
+
+
+def goal_outcomes(mdp: TabularMDP) -> NDArray[np.bool_]:
+    """Which outcomes reach the goal: the GOAL event, or the best-paying way to end."""
+    if mdp.event is not None:
+        return np.asarray(mdp.event == Event.GOAL)
+    if not mdp.terminated.any():
+        return np.zeros_like(mdp.terminated)
+    best_end = mdp.reward[mdp.terminated].max()
+    return np.asarray(mdp.terminated & (mdp.reward >= best_end) & (mdp.prob > 0))
+
+
+def evaluate_greedy(
+    mdp: TabularMDP,
+    q: NDArray[np.float64],
+    *,
+    episodes: int = 100,
+    seed: int = 0,
+    max_steps: int | None = None,
+) -> Evaluation:
+    """Success rate and mean return of the greedy policy over ``episodes`` fresh episodes."""
+    rng = np.random.default_rng(seed)
+    cap = max_steps or mdp.max_steps or 100
+    best = optimal_action_mask(q, 0.0)
+    cum = np.cumsum(mdp.prob, axis=2)
+    goal = goal_outcomes(mdp)
+    successes = 0
+    total_return = 0.0
+    total_length = 0
+    for _ in range(episodes):
+        state = int(rng.choice(mdp.n_states, p=mdp.start))
+        length = 0
+        for _ in range(cap):
+            length += 1
+            action = int(rng.choice(np.flatnonzero(best[state])))
+            k = min(
+                int(np.searchsorted(cum[state, action], rng.random(), "right")), mdp.n_outcomes - 1
+            )
+            total_return += float(mdp.reward[state, action, k])
+            if mdp.terminated[state, action, k]:
+                successes += bool(goal[state, action, k])
+                break
+            state = int(mdp.next_state[state, action, k])
+        total_length += length
+    return Evaluation(
+        episodes, successes / episodes, total_return / episodes, total_length / episodes
+    )

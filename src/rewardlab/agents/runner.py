@@ -1,0 +1,162 @@
+"""Run the TD kernel on a TabularMDP: prepare its inputs, pick the engine, package the result."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from rewardlab.agents import kernel
+from rewardlab.agents.config import TDConfig
+from rewardlab.agents.exploration import epsilon_per_episode
+from rewardlab.agents.result import TrainResult, goal_outcomes
+from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.errors import ConfigError
+
+BACKENDS = ("auto", "python", "numba")
+NUMBA_THRESHOLD_STEPS = 2_000_000
+"""Above this many possible steps (episodes × step cap) ``auto`` picks numba: its ~0.5 s
+start-up is then cheaper than CPython's ~1 µs a step."""
+DEFAULT_MAX_STEPS = 100
+
+
+def training_rng(seed: int) -> np.random.Generator:
+    """The generator a run draws from: the first child of ``SeedSequence(seed)``."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ConfigError(f"seed must be a whole number ≥ 0, got {seed!r}", field="seed")
+    return np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(2)[0])
+
+
+def step_cap(mdp: TabularMDP, config: TDConfig) -> int:
+    """Steps allowed per episode: the config's, else the environment's, else 100."""
+    return config.max_steps or mdp.max_steps or DEFAULT_MAX_STEPS
+
+
+def pick_backend(backend: str, mdp: TabularMDP, config: TDConfig) -> str:
+    """Resolve ``auto`` by the size of the job; check the name otherwise."""
+    if backend not in BACKENDS:
+        raise ConfigError(
+            f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}", field="backend"
+        )
+    if backend != "auto":
+        return backend
+    from rewardlab.fast import numba_available
+
+    big = config.episodes * step_cap(mdp, config) > NUMBA_THRESHOLD_STEPS
+    return "numba" if big and numba_available() else "python"
+
+
+def run_td(
+    algo: int,
+    name: str,
+    mdp: TabularMDP,
+    config: TDConfig,
+    *,
+    seed: int,
+    backend: str = "auto",
+    trace: int = 0,
+) -> TrainResult:
+    """Train one of the TD learners of :mod:`rewardlab.agents.kernel` on ``mdp``."""
+    engine = pick_backend(backend, mdp, config)
+    rng = training_rng(seed)
+    if isinstance(trace, bool) or not isinstance(trace, int) or trace < 0:
+        raise ConfigError(f"trace must be a whole number ≥ 0, got {trace!r}", field="trace")
+    n_states, n_actions = mdp.n_states, mdp.n_actions
+    epsilons = epsilon_per_episode(config)
+    n = config.episodes
+    start_state = mdp.start_state if mdp.start.max() == 1.0 else -1
+    arrays: dict[str, Any] = {
+        "next_state": mdp.next_state.ravel(),
+        "cum_prob": np.cumsum(mdp.prob, axis=2).ravel(),
+        "reward": mdp.reward.ravel(),
+        "terminated": mdp.terminated.ravel(),
+        "goal": goal_outcomes(mdp).ravel(),
+        "start_cum": np.cumsum(mdp.start),
+        "q": np.full(n_states * n_actions, config.q_init),
+        "q2": np.full(n_states * n_actions, config.q_init),
+        "q_sum": np.full(n_states * n_actions, 2 * config.q_init),
+        "epsilons": epsilons,
+        "buf": np.zeros(kernel.RNG_BLOCK),
+        "cursor": np.array([kernel.RNG_BLOCK], dtype=np.int64),
+        "returns": np.zeros(n),
+        "lengths": np.zeros(n, dtype=np.int64),
+        "successes": np.zeros(n, dtype=np.bool_),
+        "explored": np.zeros(n, dtype=np.int64),
+        "trace_ints": np.zeros(trace * kernel.TRACE_INTS, dtype=np.int64),
+        "trace_floats": np.zeros(trace * kernel.TRACE_FLOATS),
+    }
+    if engine == "python":
+        # CPython indexes lists several times faster than NumPy arrays.
+        arrays = {key: value.tolist() for key, value in arrays.items()}
+        run: Any = kernel.td_kernel
+    else:
+        from rewardlab.fast import numba_td_kernel
+
+        run = numba_td_kernel()
+    scalars: dict[str, Any] = {
+        "algo": algo,
+        "n_actions": n_actions,
+        "n_outcomes": mdp.n_outcomes,
+        "start_state": start_state,
+        "softmax": config.schedule == "softmax",
+        "temperature": config.temperature,
+        "alpha": config.alpha,
+        "gamma": config.gamma,
+        "max_steps": step_cap(mdp, config),
+        "rng": rng,
+    }
+    started = time.perf_counter()
+    recorded = run(**arrays, **scalars)
+    seconds = time.perf_counter() - started
+    q = np.asarray(arrays["q"], dtype=np.float64).reshape(n_states, n_actions)
+    if algo == kernel.DOUBLE_Q:
+        q = (q + np.asarray(arrays["q2"]).reshape(n_states, n_actions)) / 2
+    return TrainResult(
+        algo=name,
+        config=config,
+        seed=int(seed),
+        backend=engine,
+        seconds=seconds,
+        q=q,
+        returns=np.asarray(arrays["returns"], dtype=np.float64),
+        lengths=np.asarray(arrays["lengths"], dtype=np.int64),
+        epsilons=epsilons,
+        successes=np.asarray(arrays["successes"], dtype=np.bool_),
+        explored=np.asarray(arrays["explored"], dtype=np.int64),
+        mdp=mdp,
+        env_name=mdp.name,
+        trace=_trace_records(mdp, arrays, int(recorded), config),
+    )
+
+
+def _trace_records(
+    mdp: TabularMDP, arrays: dict[str, Any], recorded: int, config: TDConfig
+) -> list[dict[str, Any]]:
+    ints = np.asarray(arrays["trace_ints"], dtype=np.int64).reshape(-1, kernel.TRACE_INTS)
+    floats = np.asarray(arrays["trace_floats"], dtype=np.float64).reshape(-1, kernel.TRACE_FLOATS)
+    records = []
+    for row in range(recorded):
+        episode, step, state, action, next_state, ended, explored, k = (int(x) for x in ints[row])
+        reward, old_q, future, target, new_q = (float(x) for x in floats[row])
+        event = Event(int(mdp.event[state, action, k])).label if mdp.event is not None else ""
+        records.append(
+            {
+                "episode": episode,
+                "step": step,
+                "state": state,
+                "action": action,
+                "reward": reward,
+                "next_state": next_state,
+                "terminated": bool(ended),
+                "old_q": old_q,
+                "future": future,
+                "target": target,
+                "new_q": new_q,
+                "alpha": config.alpha,
+                "gamma": config.gamma,
+                "explored": bool(explored),
+                "event": event,
+            }
+        )
+    return records

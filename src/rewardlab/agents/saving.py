@@ -1,0 +1,218 @@
+"""Saving runs: arrays in ``.npz``, metadata as JSON inside it, written atomically; no pickle.
+
+A run file is a NumPy ``.npz`` archive holding the Q-table and the curves, plus one
+entry ``meta`` with a JSON document (algorithm, config, seed, backend, the world to rebuild
+it). Loading uses ``allow_pickle=False`` throughout, so a planted pickle cannot run code:
+it is refused with a :class:`RunFileError`. Files are written to a temporary file in the
+same folder, flushed to disk, then renamed over the target, so a crash never leaves half
+a file. CSV and JSON exports are for spreadsheets and other tools.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import tempfile
+import zipfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+
+from rewardlab.agents.config import TDConfig
+from rewardlab.agents.result import TrainResult
+from rewardlab.errors import RunFileError
+
+FORMAT = "rewardlab-run"
+VERSION = 1
+ARRAYS = ("q", "returns", "lengths", "epsilons", "successes", "explored")
+
+
+def atomic_write(path: str | Path, write: Callable[[IO[bytes]], None]) -> Path:
+    """Write ``path`` through ``write(file)`` into a temp file, fsync, then rename over it."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    handle, temp_name = tempfile.mkstemp(
+        dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
+    )
+    try:
+        with os.fdopen(handle, "wb") as file:
+            write(file)
+            file.flush()
+            os.fsync(file.fileno())
+        os.replace(temp_name, target)
+    except BaseException:
+        Path(temp_name).unlink(missing_ok=True)
+        raise
+    return target
+
+
+def _world_description(world: Any) -> dict[str, Any] | None:
+    from rewardlab.envs.gridworld import GridWorld
+    from rewardlab.envs.lineworld import LineWorld
+
+    if isinstance(world, GridWorld):
+        return {
+            "kind": "grid",
+            "name": world.name,
+            "map": world.layout.to_text(),
+            "rewards": world.rewards.as_dict(),
+            "slip": world.slip,
+            "danger": world.danger.value,
+            "shaping": world.shaping.value,
+            "shaping_gamma": world.shaping_gamma,
+            "max_steps": world.max_steps,
+        }
+    if isinstance(world, LineWorld):
+        return {
+            "kind": "line",
+            "name": world.name,
+            "n_states": world.n_states,
+            "goal": world.goal,
+            "danger": world.danger,
+            "start": world.start,
+            "rewards": world.rewards.as_dict(),
+            "max_steps": world.max_steps,
+        }
+    return None
+
+
+def _rebuild_world(description: dict[str, Any] | None) -> Any:
+    from rewardlab.envs.gridworld import GridWorld
+    from rewardlab.envs.lineworld import LineWorld
+
+    if description is None:
+        return None
+    settings = dict(description)
+    kind = settings.pop("kind")
+    if kind == "grid":
+        text = settings.pop("map")
+        return GridWorld.from_text(text, **settings)
+    if kind == "line":
+        return LineWorld(**settings)
+    raise RunFileError(f"unknown world kind {kind!r} in the run file")
+
+
+def save_run(result: TrainResult, path: str | Path) -> Path:
+    """Save ``result`` to ``path`` (``.npz`` is added when missing), atomically.
+
+    Returns:
+        The path written.
+    """
+    target = Path(path)
+    if target.suffix != ".npz":
+        target = target.with_name(target.name + ".npz")
+    meta = {
+        "format": FORMAT,
+        "version": VERSION,
+        "algo": result.algo,
+        "seed": result.seed,
+        "backend": result.backend,
+        "seconds": result.seconds,
+        "env_name": result.env_name,
+        "config": result.config.as_dict(),
+        "world": _world_description(result.world),
+        "trace": result.trace,
+    }
+    arrays = {name: np.asarray(getattr(result, name)) for name in ARRAYS}
+    arrays["meta"] = np.array(json.dumps(meta))
+
+    def write(file: IO[bytes]) -> None:
+        np.savez_compressed(file, **arrays)  # type: ignore[arg-type]
+
+    return atomic_write(target, write)
+
+
+def load_run(path: str | Path) -> TrainResult:
+    """Load a run saved by :func:`save_run`; never unpickles anything.
+
+    Raises:
+        RunFileError: the file is missing, not a rewardlab run, or damaged.
+    """
+    source = Path(path)
+    if not source.exists():
+        raise RunFileError(f"no run file at {str(source)!r}; save one with --save PATH")
+    try:
+        with np.load(source, allow_pickle=False) as archive:
+            missing = [name for name in (*ARRAYS, "meta") if name not in archive.files]
+            if missing:
+                raise RunFileError(
+                    f"{str(source)!r} is not a rewardlab run file (missing {', '.join(missing)})"
+                )
+            arrays = {name: archive[name] for name in ARRAYS}
+            meta = json.loads(str(archive["meta"]))
+    except RunFileError:
+        raise
+    except (ValueError, OSError, zipfile.BadZipFile, json.JSONDecodeError) as error:
+        raise RunFileError(
+            f"cannot read run file {str(source)!r}: {error} (only rewardlab .npz runs load; "
+            "pickled data is refused)"
+        ) from None
+    if meta.get("format") != FORMAT:
+        raise RunFileError(f"{str(source)!r} is not a rewardlab run file")
+    world = _rebuild_world(meta.get("world"))
+    return TrainResult(
+        algo=meta["algo"],
+        config=TDConfig(**meta["config"]),
+        seed=int(meta["seed"]),
+        backend=meta["backend"],
+        seconds=float(meta["seconds"]),
+        q=arrays["q"].astype(np.float64),
+        returns=arrays["returns"].astype(np.float64),
+        lengths=arrays["lengths"].astype(np.int64),
+        epsilons=arrays["epsilons"].astype(np.float64),
+        successes=arrays["successes"].astype(np.bool_),
+        explored=arrays["explored"].astype(np.int64),
+        mdp=world.mdp() if world is not None else None,
+        env_name=meta.get("env_name", ""),
+        trace=meta.get("trace", []),
+        world=world,
+    )
+
+
+def q_table_csv(result: TrainResult) -> str:
+    """The Q-table as CSV: one row per state, one column per action."""
+    names = result.mdp.action_names if result.mdp is not None else range(result.q.shape[1])
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["state", *names])
+    for state, row in enumerate(result.q):
+        writer.writerow([state, *(repr(float(x)) for x in row)])
+    return buffer.getvalue()
+
+
+def curves_csv(result: TrainResult) -> str:
+    """The per-episode curves as CSV."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["episode", "return", "length", "epsilon", "success", "explored"])
+    rows = zip(
+        result.returns,
+        result.lengths,
+        result.epsilons,
+        result.successes,
+        result.explored,
+        strict=True,
+    )
+    for episode, (ret, length, eps, success, explored) in enumerate(rows):
+        writer.writerow(
+            [episode, repr(float(ret)), int(length), repr(float(eps)), int(success), int(explored)]
+        )
+    return buffer.getvalue()
+
+
+def export_run(result: TrainResult, folder: str | Path) -> list[Path]:
+    """Write ``q.csv``, ``curves.csv`` and ``run.json`` into ``folder`` (each atomically)."""
+    out = Path(folder)
+    texts = {
+        "q.csv": q_table_csv(result),
+        "curves.csv": curves_csv(result),
+        "run.json": json.dumps(result.to_dict(), indent=1, allow_nan=False),
+    }
+    return [
+        atomic_write(out / name, lambda file, t=text: file.write(t.encode()))
+        for name, text in texts.items()
+    ]

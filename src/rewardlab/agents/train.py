@@ -1,0 +1,95 @@
+"""``rewardlab.train``: one entry point for every learner and every kind of environment."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rewardlab.agents.config import TDConfig, algorithm_name
+from rewardlab.agents.result import TrainResult
+from rewardlab.envs.convert import as_mdp, has_model
+
+
+def train(
+    env: Any = "chapter",
+    *,
+    algo: str = "q_learning",
+    episodes: int = 500,
+    seed: int = 0,
+    alpha: float = 0.1,
+    gamma: float = 0.9,
+    epsilon: float = 0.1,
+    schedule: str = "constant",
+    epsilon_min: float = 0.01,
+    decay_fraction: float = 0.8,
+    temperature: float = 1.0,
+    max_steps: int | None = None,
+    q_init: float = 0.0,
+    backend: str = "auto",
+    trace: int = 0,
+) -> TrainResult:
+    """Train a tabular learner and return its Q-table, curves and verdicts.
+
+    Args:
+        env: a map name or path, a rewardlab world, a ``TabularMDP``, or a Gymnasium env
+            with discrete spaces. Envs with a known model (ours, or toy-text ones with a
+            ``P`` table such as FrozenLake, CliffWalking, Taxi) run on the fast kernels;
+            any other discrete env trains through its own ``env.step`` loop.
+        algo: ``q_learning``, ``sarsa``, ``expected_sarsa``, ``double_q`` or ``monte_carlo``.
+        episodes, alpha, gamma, epsilon, schedule, epsilon_min, decay_fraction,
+            temperature, max_steps, q_init: see :class:`TDConfig`.
+        seed: the same seed gives a bit-identical result; no global random state is used.
+        backend: ``auto`` (by job size), ``python`` or ``numba``.
+        trace: record the first ``trace`` single updates with their arithmetic.
+
+    Returns:
+        A :class:`TrainResult`.
+
+    Raises:
+        ConfigError: a hyper-parameter out of range, or an unknown algorithm or backend.
+    """
+    name = algorithm_name(algo)
+    config = TDConfig(
+        episodes=episodes,
+        alpha=alpha,
+        gamma=gamma,
+        epsilon=epsilon,
+        schedule=schedule,
+        epsilon_min=epsilon_min,
+        decay_fraction=decay_fraction,
+        temperature=temperature,
+        max_steps=max_steps,
+        q_init=q_init,
+    )
+    world = None
+    if isinstance(env, str):
+        from rewardlab.envs.maps import load_map
+
+        env = load_map(env)
+    if callable(getattr(env, "mdp", None)):
+        world = env
+    if not has_model(env) and world is None and not _is_mdp(env):
+        from rewardlab.agents.gym_loop import train_by_stepping
+
+        return train_by_stepping(env, name, config, seed=seed, trace=trace)
+    mdp = as_mdp(env)
+    if name == "monte_carlo":
+        from rewardlab.agents.monte_carlo import monte_carlo
+
+        result = monte_carlo(mdp, config, seed=seed, backend=backend)
+    else:
+        from rewardlab.agents import LEARNERS
+
+        result = LEARNERS[name](mdp, config, seed=seed, backend=backend, trace=trace)
+    if world is None and hasattr(getattr(env, "unwrapped", None), "world"):
+        world = env.unwrapped.world
+    if world is not None:
+        from dataclasses import replace
+
+        result = replace(result, world=world)
+    return result
+
+
+def _is_mdp(env: Any) -> bool:
+    from rewardlab.envs.mdp import TabularMDP
+
+    return isinstance(env, TabularMDP)
