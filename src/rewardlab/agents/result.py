@@ -87,7 +87,7 @@ class TrainResult:
         """Whether the greedy policy is as good as value iteration's (``None`` without a model)."""
         if self.mdp is None:
             return None
-        return greedy_is_optimal(self.mdp, self.q, self.config.gamma, self.path)
+        return greedy_is_optimal(self.mdp, self.q, self.config.gamma)
 
     def policy_agreement(self) -> float | None:
         """Share of decision states whose greedy action is among the optimal ones."""
@@ -143,25 +143,21 @@ class TrainResult:
         return payload
 
 
-def greedy_is_optimal(
-    mdp: TabularMDP, q: NDArray[np.float64], gamma: float, path: Rollout | None = None
-) -> bool:
-    """Does acting greedily on ``q`` earn the optimal expected discounted return from the start?"""
+def greedy_is_optimal(mdp: TabularMDP, q: NDArray[np.float64], gamma: float) -> bool:
+    """Does acting greedily on ``q`` earn the optimal expected discounted return from the start?
+
+    The greedy policy (first best action) is evaluated exactly and compared with value
+    iteration's value of the start. A policy whose values never settle (it loops forever
+    with γ = 1) is not optimal.
+    """
     from rewardlab.planning import policy_evaluation, value_iteration
 
-    best = value_iteration(mdp, gamma=gamma)
-    optimum = float(mdp.start @ best.v)
-    scale = max(1.0, abs(optimum))
-    if mdp.deterministic and path is not None and mdp.start.max() == 1.0:
-        if not path.terminated:
-            return False
-        achieved = sum(r * gamma**t for t, r in enumerate(path.rewards))
-        return abs(achieved - optimum) <= 1e-6 * scale
+    optimum = float(mdp.start @ value_iteration(mdp, gamma=gamma).v)
     try:
-        value = policy_evaluation(mdp, greedy_policy(q, mdp), gamma=gamma, max_iterations=20_000)
+        achieved = policy_evaluation(mdp, greedy_policy(q, mdp), gamma=gamma)
     except ConvergenceError:
         return False
-    return abs(float(mdp.start @ value.v) - optimum) <= 1e-4 * scale
+    return abs(float(mdp.start @ achieved.v) - optimum) <= 1e-6 * max(1.0, abs(optimum))
 
 
 def goal_outcomes(mdp: TabularMDP) -> NDArray[np.bool_]:

@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import sys
 
-import click
 import typer
 
 from rewardlab.cli import examples as _examples
 from rewardlab.cli import maps as _maps
+from rewardlab.cli import train as _train
 from rewardlab.errors import RewardLabError
 
 app = typer.Typer(
@@ -26,6 +26,7 @@ app.command()(_maps.maps)
 app.command()(_maps.show)
 app.command()(_maps.solve)
 app.command()(_examples.examples)
+app.command()(_train.train)
 
 
 
@@ -33,14 +34,19 @@ def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``rewardlab`` script."""
     command = typer.main.get_command(app)
     try:
-        command.main(args=argv, prog_name="rewardlab", standalone_mode=False)
-    except click.exceptions.Exit as done:
+        code = command.main(args=argv, prog_name="rewardlab", standalone_mode=False)
+        # Without standalone mode click returns an Exit's code instead of raising it.
+        if isinstance(code, int) and code:
+            sys.exit(code)
+    except typer.Exit as done:
         sys.exit(done.exit_code)
-    except click.exceptions.Abort:
+    except typer.Abort:
         sys.stderr.write("aborted\n")
         sys.exit(130)
-    except click.ClickException as error:
-        sys.stderr.write(f"error: {error.format_message()}\n")
+    except typer.TyperException as error:
+        # Usage errors (an unknown option, a value of the wrong type) as one line, too.
+        message = getattr(error, "format_message", lambda: str(error))()
+        sys.stderr.write(f"error: {message}\n")
         sys.exit(2)
     except RewardLabError as error:
         sys.stderr.write(f"error: {error}\n")

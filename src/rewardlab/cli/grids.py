@@ -77,3 +77,42 @@ def q_table(world: World, q: NDArray[np.float64], title: str = "Q-table") -> Any
         values = [f"[bold]{x:.3f}[/]" if x == best else f"{x:.3f}" for x in q[state]]
         table.add_row(str(state), f"({state // cols}, {state % cols})", *values)
     return table
+
+
+def q_table_from_mdp(mdp: Any, q: NDArray[np.float64], *, limit: int = 40) -> Any:
+    """The Q-table of any MDP as a rich Table (decision states only, at most ``limit`` rows)."""
+    from rich.table import Table
+
+    table = Table(title="Q-table (best action in bold)")
+    table.add_column("state", justify="right")
+    if mdp.shape is not None:
+        table.add_column("cell")
+    for name in mdp.action_names:
+        table.add_column(name, justify="right")
+    states = [s for s in range(mdp.n_states) if not mdp.terminal_mask[s]]
+    for state in states[:limit]:
+        best = q[state].max()
+        values = [f"[bold]{x:.3f}[/]" if x == best else f"{x:.3f}" for x in q[state]]
+        cell = [f"({state // mdp.shape[1]}, {state % mdp.shape[1]})"] if mdp.shape else []
+        table.add_row(str(state), *cell, *values)
+    if len(states) > limit:
+        table.caption = f"{len(states) - limit} more states: use --json or --export for all"
+    return table
+
+
+def policy_grid(mdp: Any, policy: Sequence[int | None]) -> str:
+    """Arrows on the grid (■ where nothing is decided); empty when states are not cells."""
+    if mdp.shape is None:
+        return ""
+    rows, cols = mdp.shape
+    arrows = "←→" if mdp.n_actions == 2 else "↑→↓←" if mdp.n_actions == 4 else None
+    if arrows is None:
+        return ""
+    lines = []
+    for r in range(rows):
+        cells = []
+        for c in range(cols):
+            action = policy[r * cols + c]
+            cells.append("■" if action is None else arrows[action])
+        lines.append(" ".join(cells))
+    return "\n".join(lines)

@@ -1,0 +1,226 @@
+"""Learners: they learn the optimal policy, repeat bit for bit, and refuse bad settings."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import rewardlab as rl
+
+TD_ALGOS = ["q_learning", "sarsa", "expected_sarsa", "double_q"]
+ALL_ALGOS = [*TD_ALGOS, "monte_carlo"]
+
+
+@pytest.mark.parametrize("algo", ALL_ALGOS)
+def test_each_learner_finds_the_optimal_policy_on_the_chapter_map(algo: str) -> None:
+    optimal = [rl.train("chapter", algo=algo, episodes=500, seed=seed).optimal for seed in range(10)]
+    assert sum(optimal) >= 8, optimal
+
+
+@pytest.mark.parametrize("algo", TD_ALGOS)
+def test_each_td_learner_solves_the_line_world(algo: str) -> None:
+    result = rl.train("line", algo=algo, episodes=300, seed=0, epsilon=0.3)
+    assert result.policy == [1, 1, 1, 1, None]
+    assert result.optimal is True
+
+
+def test_q_learning_converges_to_the_line_worlds_q_star() -> None:
+    result = rl.train("line", episodes=3000, seed=0, schedule="random", alpha=0.1)
+    exact = rl.value_iteration("line", gamma=0.9).q
+    assert np.max(np.abs(result.q - exact)) < 0.05
+
+
+@pytest.mark.parametrize("algo", ALL_ALGOS)
+def test_same_seed_same_bytes_other_seed_other_bytes(algo: str) -> None:
+    first = rl.train("slippery", algo=algo, episodes=200, seed=7)
+    again = rl.train("slippery", algo=algo, episodes=200, seed=7)
+    other = rl.train("slippery", algo=algo, episodes=200, seed=8)
+    assert first.q.tobytes() == again.q.tobytes()
+    assert first.returns.tobytes() == again.returns.tobytes()
+    assert first.q.tobytes() != other.q.tobytes()
+
+
+def test_training_leaves_global_random_state_alone() -> None:
+    import random
+
+    np.random.seed(123)
+    random.seed(123)
+    before = (np.random.random(), random.random())
+    np.random.seed(123)
+    random.seed(123)
+    rl.train("chapter", episodes=50, seed=1)
+    assert (np.random.random(), random.random()) == before
+
+
+@pytest.mark.parametrize("schedule", ["constant", "linear", "exponential", "random", "softmax"])
+def test_every_schedule_trains_and_reports_its_epsilon(schedule: str) -> None:
+    result = rl.train("chapter", episodes=400, seed=0, epsilon=0.5, schedule=schedule)
+    eps = result.epsilons
+    if schedule == "constant":
+        assert set(eps.tolist()) == {0.5}
+    elif schedule in ("linear", "exponential"):
+        assert eps[0] == 0.5 and eps[-1] == pytest.approx(0.01)
+        assert np.all(np.diff(eps) <= 0)
+    elif schedule == "random":
+        assert set(eps.tolist()) == {1.0}
+        assert np.array_equal(result.explored, result.lengths)  # every step explores
+    assert result.explored.sum() <= result.lengths.sum()
+
+
+def test_trace_shows_each_updates_arithmetic() -> None:
+    result = rl.train("chapter", episodes=5, seed=0, trace=50)
+    assert len(result.trace) == 50
+    for update in result.trace:
+        target = update["reward"] + (0 if update["terminated"] else 0.9 * update["future"])
+        assert update["target"] == target
+        assert update["new_q"] == update["old_q"] + 0.1 * (update["target"] - update["old_q"])
+    first = result.trace[0]
+    assert (first["episode"], first["step"], first["state"], first["old_q"]) == (0, 0, 0, 0.0)
+
+
+def test_frozen_lake_8x8_is_solved() -> None:
+    env = gym.make("FrozenLake8x8-v1", is_slippery=False)
+    result = rl.train(env, episodes=2000, seed=0, gamma=0.99, epsilon=0.1)
+    assert result.path is not None
+    assert result.path.reached_goal and result.path.steps == 14
+    assert result.optimal is True
+
+
+def test_cliff_walking_q_learning_walks_the_edge() -> None:
+    env = gym.make("CliffWalking-v1")
+    result = rl.train(env, episodes=500, seed=0, alpha=0.5, gamma=1.0, epsilon=0.1)
+    assert result.path is not None
+    assert result.path.steps == 13 and result.path.total_reward == -13.0
+    assert result.path.states[:2] == [36, 24]  # up off the start, then along row 2
+
+
+def test_model_free_loop_equals_the_kernel_on_a_deterministic_env() -> None:
+    class Opaque(gym.Wrapper):  # type: ignore[type-arg]
+        """Hides the model so train() must use env.step."""
+
+        @property
+        def unwrapped(self):  # type: ignore[no-untyped-def]
+            return self
+
+    stepped = rl.train(Opaque(gym.make("rewardlab/GridWorld-v0")), episodes=200, seed=4)
+    kernel = rl.train("chapter", episodes=200, seed=4)
+    assert stepped.backend == "gym-step" and kernel.backend == "python"
+    assert stepped.q.tobytes() == kernel.q.tobytes()
+    assert stepped.returns.tolist() == kernel.returns.tolist()
+
+
+def test_a_greedy_policy_that_loops_is_reported() -> None:
+    result = rl.train("maze", episodes=1, seed=0, epsilon=0.0)
+    assert result.path is not None and not result.path.reached_goal
+    assert result.optimal is False
+    assert "never reaches the goal" in result.path.verdict() or "step cap" in result.path.verdict()
+
+
+def test_evaluate_counts_successes_over_fresh_episodes() -> None:
+    result = rl.train("chapter", episodes=500, seed=0)
+    evaluation = result.evaluate(50, seed=1)
+    assert evaluation.success_rate == 1.0
+    assert evaluation.mean_return == pytest.approx(3.0)  # 7 moves at −1, then +10
+    assert evaluation.mean_length == 8.0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"alpha": 0.0}, r"alpha must be in \(0, 1\], got 0.0"),
+        ({"alpha": 1.5}, r"alpha must be in \(0, 1\], got 1.5"),
+        ({"gamma": -0.1}, r"gamma must be in \[0, 1\], got -0.1"),
+        ({"epsilon": 2.0}, r"epsilon must be in \[0, 1\], got 2.0"),
+        ({"episodes": 0}, "episodes must be a whole number ≥ 1, got 0"),
+        ({"algo": "td-lambda"}, "unknown algorithm 'td-lambda'; choose one of q-learning"),
+        ({"schedule": "sometimes"}, "unknown schedule 'sometimes'"),
+        ({"backend": "gpu"}, "unknown backend 'gpu'"),
+        ({"seed": -1}, "seed must be a whole number ≥ 0"),
+        ({"temperature": 0.0}, "temperature must be > 0"),
+    ],
+)
+def test_bad_hyper_parameters_are_refused_by_name(kwargs: dict, message: str) -> None:  # type: ignore[type-arg]
+    with pytest.raises(rl.ConfigError, match=message) as error:
+        rl.train("chapter", **{"episodes": 10, **kwargs})
+    assert error.value.field in {*kwargs, "algo"}
+
+
+def test_save_load_round_trip(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    result = rl.train("cliff", algo="sarsa", episodes=100, seed=2, trace=3)
+    path = rl.save_run(result, tmp_path / "run")
+    assert path.name == "run.npz"
+    loaded = rl.load_run(path)
+    assert loaded.q.tobytes() == result.q.tobytes()
+    assert loaded.returns.tobytes() == result.returns.tobytes()
+    assert (loaded.algo, loaded.seed, loaded.config) == (result.algo, result.seed, result.config)
+    assert loaded.trace == result.trace
+    assert loaded.path is not None and result.path is not None
+    assert loaded.path.states == result.path.states
+    assert [p.name for p in tmp_path.iterdir()] == ["run.npz"]  # no temp file left behind
+
+
+def test_a_planted_pickle_is_refused_and_never_run(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import pickle
+
+    marker = tmp_path / "ran"
+
+    class Payload:
+        def __reduce__(self):  # type: ignore[no-untyped-def]
+            return (marker.write_text, ("pwned",))
+
+    planted = tmp_path / "run.npz"
+    planted.write_bytes(pickle.dumps(Payload()))
+    with pytest.raises(rl.RunFileError, match="pickled data is refused"):
+        rl.load_run(planted)
+    arrays = {name: np.zeros(1) for name in ("returns", "lengths", "epsilons", "successes", "explored")}
+    np.savez(tmp_path / "object.npz", q=np.array([Payload()], dtype=object), meta=np.array("{}"), **arrays)
+    with pytest.raises(rl.RunFileError):
+        rl.load_run(tmp_path / "object.npz")
+    assert not marker.exists()
+
+
+def test_loading_a_missing_or_foreign_file_says_what_is_wrong(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(rl.RunFileError, match="no run file at"):
+        rl.load_run(tmp_path / "absent.npz")
+    np.savez(tmp_path / "other.npz", weights=np.zeros(3))
+    with pytest.raises(rl.RunFileError, match="is not a rewardlab run file"):
+        rl.load_run(tmp_path / "other.npz")
+
+
+def test_exports_are_csv_and_json(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import json
+
+    from rewardlab.agents.saving import export_run
+
+    result = rl.train("line", episodes=20, seed=0)
+    export_run(result, tmp_path)
+    q_rows = (tmp_path / "q.csv").read_text().splitlines()
+    assert q_rows[0] == "state,left,right" and len(q_rows) == 6
+    assert float(q_rows[4].split(",")[2]) == result.q[3, 1]
+    curves = (tmp_path / "curves.csv").read_text().splitlines()
+    assert len(curves) == 21
+    document = json.loads((tmp_path / "run.json").read_text())
+    assert document["q"] == result.q.tolist()
+
+
+@pytest.mark.slow
+def test_q_learning_learns_unseen_maps_for_nine_seeds_in_ten() -> None:
+    maps = [
+        "S . . # . .\n. # . . . #\n. # X # . .\n. . . # X .\n# X . . . G",
+        "S . . . . .\n# # # . # .\n. . X . . .\n. # # # # .\n. . . X . G",
+        ". . . . G\n. # # # .\n. # S . .\n. # # # X\n. . . . .",
+    ]
+    for text in maps:
+        world = rl.GridWorld.from_text(text)
+        optimal = [rl.train(world, episodes=1500, seed=seed).optimal for seed in range(10)]
+        assert sum(optimal) >= 9, (text, optimal)
+
+
+@pytest.mark.slow
+def test_sarsa_earns_more_online_than_q_learning_on_the_cliff() -> None:
+    env = gym.make("CliffWalking-v1")
+    settings = {"episodes": 500, "alpha": 0.5, "gamma": 1.0, "epsilon": 0.1}
+    q = np.mean([rl.train(env, algo="q_learning", seed=s, **settings).returns for s in range(20)], 0)
+    sarsa = np.mean([rl.train(env, algo="sarsa", seed=s, **settings).returns for s in range(20)], 0)
+    assert sarsa[100:].mean() > -35 > -45 > q[100:].mean()
