@@ -10,8 +10,11 @@ import sys
 
 import typer
 
+from rewardlab.cli import activity as _activity
 from rewardlab.cli import examples as _examples
 from rewardlab.cli import maps as _maps
+from rewardlab.cli import play as _play
+from rewardlab.cli import quiz as _quiz
 from rewardlab.cli import train as _train
 from rewardlab.errors import RewardLabError
 
@@ -27,6 +30,9 @@ app.command()(_maps.show)
 app.command()(_maps.solve)
 app.command()(_examples.examples)
 app.command()(_train.train)
+app.command()(_play.play)
+app.command()(_quiz.quiz)
+app.command()(_activity.activity)
 
 
 
