@@ -12,6 +12,7 @@ import typer
 
 from rewardlab.cli import activity as _activity
 from rewardlab.cli import examples as _examples
+from rewardlab.cli import lab as _lab
 from rewardlab.cli import maps as _maps
 from rewardlab.cli import play as _play
 from rewardlab.cli import quiz as _quiz
@@ -30,6 +31,7 @@ app.command()(_maps.show)
 app.command()(_maps.solve)
 app.command()(_examples.examples)
 app.command()(_train.train)
+app.command()(_lab.lab)
 app.command()(_play.play)
 app.command()(_quiz.quiz)
 app.command()(_activity.activity)

@@ -1,0 +1,146 @@
+"""The lab's two tables and the :class:`Store` that reads and writes them."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from sqlalchemy import JSON, DateTime, Float, Integer, String, Text, create_engine, select
+from sqlalchemy.engine import Engine
+from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column
+
+DATABASE_URL_VARIABLE = "REWARDLAB_DATABASE_URL"
+DATA_DIR_VARIABLE = "REWARDLAB_DATA_DIR"
+NAME_LENGTH = 80
+"""Longest learner or design name stored."""
+
+
+def data_dir() -> Path:
+    """Where the lab keeps its files: ``$REWARDLAB_DATA_DIR``, else the XDG data directory."""
+    explicit = os.environ.get(DATA_DIR_VARIABLE)
+    if explicit:
+        return Path(explicit)
+    xdg = os.environ.get("XDG_DATA_HOME") or str(Path.home() / ".local" / "share")
+    return Path(xdg) / "rewardlab"
+
+
+def default_database_url() -> str:
+    """``$REWARDLAB_DATABASE_URL`` if set, else a SQLite file in :func:`data_dir`."""
+    explicit = os.environ.get(DATABASE_URL_VARIABLE)
+    if explicit:
+        return explicit
+    return f"sqlite:///{data_dir() / 'lab.sqlite3'}"
+
+
+class _Base(DeclarativeBase):
+    pass
+
+
+class _AttemptRow(_Base):
+    __tablename__ = "quiz_attempts"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    name: Mapped[str] = mapped_column(String(NAME_LENGTH), default="")
+    score: Mapped[float] = mapped_column(Float)
+    answers: Mapped[dict[str, Any]] = mapped_column(JSON)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
+
+
+class _DesignRow(_Base):
+    __tablename__ = "designs"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    name: Mapped[str] = mapped_column(String(NAME_LENGTH), unique=True)
+    text: Mapped[str] = mapped_column(Text)
+    rewards: Mapped[dict[str, float]] = mapped_column(JSON)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
+
+
+@dataclass(frozen=True)
+class QuizAttempt:
+    """One graded quiz attempt as stored."""
+
+    id: int
+    name: str
+    score: float
+    answers: dict[str, int | None]
+    created_at: datetime
+
+
+@dataclass(frozen=True)
+class Design:
+    """A saved grid design: map text and its reward table."""
+
+    id: int
+    name: str
+    text: str
+    rewards: dict[str, float]
+    created_at: datetime
+
+
+def _aware(moment: datetime) -> datetime:
+    # SQLite hands datetimes back without their zone even when they were stored in UTC.
+    return moment if moment.tzinfo else moment.replace(tzinfo=UTC)
+
+
+class Store:
+    """Quiz attempts and designs in one SQL database (tables are created on first use)."""
+
+    def __init__(self, url: str | None = None) -> None:
+        self.url = url or default_database_url()
+        if self.url.startswith("sqlite:///") and ":memory:" not in self.url:
+            Path(self.url.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
+        self.engine: Engine = create_engine(self.url)
+        _Base.metadata.create_all(self.engine)
+
+    def close(self) -> None:
+        self.engine.dispose()
+
+    def add_attempt(self, name: str, score: float, answers: dict[str, int | None]) -> QuizAttempt:
+        """Store one graded attempt and return it with its id and time."""
+        row = _AttemptRow(
+            name=name[:NAME_LENGTH], score=score, answers=answers, created_at=datetime.now(UTC)
+        )
+        with Session(self.engine, expire_on_commit=False) as session:
+            session.add(row)
+            session.commit()
+        return _attempt(row)
+
+    def attempts(self, limit: int = 20) -> list[QuizAttempt]:
+        """The newest attempts first."""
+        query = select(_AttemptRow).order_by(_AttemptRow.id.desc()).limit(limit)
+        with Session(self.engine) as session:
+            return [_attempt(row) for row in session.scalars(query)]
+
+    def save_design(self, name: str, text: str, rewards: dict[str, float]) -> Design:
+        """Save a design under ``name``, replacing an earlier design of the same name."""
+        with Session(self.engine, expire_on_commit=False) as session:
+            row = session.scalar(select(_DesignRow).where(_DesignRow.name == name))
+            if row is None:
+                row = _DesignRow(name=name)
+                session.add(row)
+            row.text, row.rewards, row.created_at = text, rewards, datetime.now(UTC)
+            session.commit()
+        return _design(row)
+
+    def designs(self) -> list[Design]:
+        """Every saved design, by name."""
+        with Session(self.engine) as session:
+            rows = session.scalars(select(_DesignRow).order_by(_DesignRow.name))
+            return [_design(row) for row in rows]
+
+    def design(self, design_id: int) -> Design | None:
+        with Session(self.engine) as session:
+            row = session.get(_DesignRow, design_id)
+            return None if row is None else _design(row)
+
+
+def _attempt(row: _AttemptRow) -> QuizAttempt:
+    return QuizAttempt(row.id, row.name, row.score, dict(row.answers), _aware(row.created_at))
+
+
+def _design(row: _DesignRow) -> Design:
+    return Design(row.id, row.name, row.text, dict(row.rewards), _aware(row.created_at))

@@ -1,0 +1,56 @@
+"""The app factory: ``create_app(settings)`` wires routers, limits, errors and the page."""
+
+from __future__ import annotations
+
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from typing import Any
+
+from fastapi import FastAPI
+from fastapi.staticfiles import StaticFiles
+
+from rewardlab import __version__
+from rewardlab.store import Store
+from rewardlab.web import errors
+from rewardlab.web.limits import BodySizeLimit
+from rewardlab.web.routers import designs, examples, maps, quiz, train
+from rewardlab.web.schemas import ErrorOut
+from rewardlab.web.settings import Settings
+
+_REFUSALS: dict[int | str, dict[str, Any]] = {
+    400: {"model": ErrorOut, "description": "The body is not valid JSON"},
+    413: {"model": ErrorOut, "description": "The body is larger than 64 KiB"},
+    422: {"model": ErrorOut, "description": "A field breaks a rule or limit; `field` names it"},
+}
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """A new web-lab app with its own store.
+
+    Args:
+        settings: database URL and limits; by default read from the environment.
+    """
+    settings = settings or Settings()
+    store = Store(settings.database_url)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        yield
+        store.close()
+
+    app = FastAPI(
+        title="rewardlab",
+        version=__version__,
+        summary="A hands-on reinforcement-learning lab: the robot, its rewards and Q-learning.",
+        responses=_REFUSALS,
+        lifespan=lifespan,
+    )
+    app.state.store = store
+    app.state.settings = settings
+    errors.install(app)
+    for module in (maps, train, quiz, designs, examples):
+        app.include_router(module.router)
+    # The page ships inside the package, so it is found wherever the lab is installed.
+    app.mount("/", StaticFiles(packages=[("rewardlab.web", "static")], html=True), name="static")
+    app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
+    return app

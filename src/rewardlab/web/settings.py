@@ -1,0 +1,19 @@
+"""What an app instance is configured with; tests build their own, the CLI reads the env."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from rewardlab.store import default_database_url
+
+MAX_BODY_BYTES = 64 * 1024
+"""DESIGN.md's limit on one JSON request body."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Settings:
+    """Settings of one web-lab app."""
+
+    database_url: str = field(default_factory=default_database_url)
+    """Any SQLAlchemy URL; by default ``$REWARDLAB_DATABASE_URL`` or the lab's SQLite file."""
+    max_body_bytes: int = MAX_BODY_BYTES

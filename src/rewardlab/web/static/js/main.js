@@ -1,0 +1,43 @@
+// Wires the page's sections together once the DOM is ready.
+
+import { api } from "./api.js";
+import { Designer } from "./designer.js";
+import { showExamples } from "./examples.js";
+import { Quiz } from "./quiz.js";
+import { Simulator } from "./simulator.js";
+import { Trainer } from "./trainer.js";
+
+async function start() {
+  const { maps } = await api("/api/maps");
+  const simulator = new Simulator(document.querySelector("#simulator"));
+  const trainer = new Trainer(document.querySelector("#trainer"));
+  for (const picker of [simulator.picker, trainer.picker]) {
+    for (const map of maps) picker.append(new Option(`${map.name} (${map.n_rows} × ${map.n_cols})`, map.name));
+  }
+  const designer = new Designer(document.querySelector("#designer"), {
+    play: (tables) => {
+      simulator.use(tables);
+      document.querySelector("#s8-9").scrollIntoView();
+      simulator.gridBox.focus();
+    },
+    train: (design) => {
+      trainer.useDesign(design);
+      document.querySelector("#trainer").scrollIntoView();
+    },
+  });
+  await Promise.all([
+    simulator.loadBuiltin("chapter"),
+    new Quiz(document.querySelector("#quiz-form")).load(),
+    designer.start(),
+    showExamples(),
+  ]);
+  document.body.dataset.ready = "yes";
+}
+
+start().catch((error) => {
+  const banner = document.createElement("p");
+  banner.className = "banner";
+  banner.setAttribute("role", "alert");
+  banner.textContent = `The lab could not start: ${error.message}`;
+  document.body.prepend(banner);
+});

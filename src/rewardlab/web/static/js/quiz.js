@@ -1,0 +1,95 @@
+// 8.17: the quiz. Questions come without answers; the server grades and stores each attempt.
+
+import { api } from "./api.js";
+
+export class Quiz {
+  constructor(form) {
+    this.form = form;
+    this.list = form.querySelector("#quiz-questions");
+    this.score = form.querySelector("[data-testid=quiz-score]");
+    this.summary = form.querySelector("#quiz-summary");
+    this.attempts = document.querySelector("#quiz-attempts");
+    form.addEventListener("submit", (event) => {
+      event.preventDefault();
+      this.submit();
+    });
+    form.addEventListener("reset", () => {
+      for (const item of this.list.querySelectorAll(".feedback")) item.replaceChildren();
+      for (const item of this.list.children) item.className = "question";
+      this.score.textContent = "0";
+      this.summary.textContent = "";
+    });
+  }
+
+  async load() {
+    const { questions } = await api("/api/quiz");
+    this.questions = questions;
+    this.list.replaceChildren(...questions.map((question) => this.render(question)));
+    await this.showAttempts();
+  }
+
+  render(question) {
+    const item = document.createElement("li");
+    item.className = "question";
+    item.dataset.testid = "quiz-question";
+    item.dataset.id = question.id;
+    const fieldset = document.createElement("fieldset");
+    const legend = document.createElement("legend");
+    legend.textContent = question.text;
+    fieldset.append(legend);
+    question.options.forEach((option, index) => {
+      const label = document.createElement("label");
+      const input = document.createElement("input");
+      input.type = "radio";
+      input.name = question.id;
+      input.value = `${index}`;
+      label.append(input, ` ${option}`);
+      fieldset.append(label);
+    });
+    const feedback = document.createElement("p");
+    feedback.className = "feedback";
+    feedback.setAttribute("aria-live", "polite");
+    item.append(fieldset, feedback);
+    return item;
+  }
+
+  async submit() {
+    const answers = {};
+    for (const question of this.questions) {
+      const chosen = this.form.querySelector(`input[name="${question.id}"]:checked`);
+      answers[question.id] = chosen ? Number(chosen.value) : null;
+    }
+    const name = this.form.querySelector("#quiz-name").value.trim();
+    try {
+      const result = await api("/api/quiz/grade", { answers, name });
+      this.score.textContent = `${result.score}`;
+      this.summary.textContent = ` out of ${result.max_score}: ${result.correct} right (+${result.correct}), `
+        + `${result.wrong} wrong (−${result.wrong * 0.5}), ${result.blank} blank (0).`;
+      for (const item of result.feedback) this.showFeedback(item);
+      await this.showAttempts();
+    } catch (error) {
+      this.summary.textContent = ` ${error.message}`;
+    }
+  }
+
+  showFeedback(item) {
+    const node = this.list.querySelector(`[data-id="${item.id}"]`);
+    node.className = `question ${item.verdict}`;
+    const verdict = { correct: "✓ Right (+1).", wrong: "✗ Wrong (−0.5).", blank: "○ Left blank (0)." }[item.verdict];
+    const strong = document.createElement("strong");
+    strong.textContent = verdict;
+    const answer = item.verdict === "correct" ? "" : ` The answer is “${item.answer_text}”.`;
+    node.querySelector(".feedback").replaceChildren(strong, `${answer} ${item.explanation}`);
+  }
+
+  async showAttempts() {
+    const { attempts } = await api("/api/quiz/attempts");
+    this.attempts.replaceChildren(...attempts.map((attempt) => {
+      const li = document.createElement("li");
+      const when = new Date(attempt.created_at).toLocaleString();
+      li.textContent = `${attempt.name || "anonymous"}: ${attempt.score} (${when})`;
+      return li;
+    }));
+    if (!attempts.length) this.attempts.append(Object.assign(document.createElement("li"), { textContent: "No attempts yet." }));
+  }
+}

@@ -1,0 +1,139 @@
+"""Turn request bodies into rewardlab worlds, and worlds into the page's tables."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from rewardlab.envs import Event, GridWorld, LineWorld, Rewards, World, load_map
+from rewardlab.envs.layout import parse_layout
+from rewardlab.envs.maps import BUILTIN_MAPS, LINE_MAPS, map_names, map_summary
+from rewardlab.errors import ConfigError, LayoutError
+from rewardlab.web.limits import MAX_SIDE, MIN_SIDE
+from rewardlab.web.schemas import CompileIn, RewardsIn, WorldIn
+
+_EVENT_LABELS = [event.label for event in sorted(Event)]
+
+
+def builtin(name: str) -> World:
+    """A built-in map by name only: the web lab never opens files named by a request."""
+    if name not in map_names():
+        raise ConfigError(
+            f"no built-in map named {name!r}; choose one of {', '.join(map_names())}",
+            field="map",
+        )
+    return load_map(name)
+
+
+def designed(text: str, rewards: RewardsIn | None, **rules: Any) -> GridWorld:
+    """A world from designed map text, held to the web lab's 2–32 cell sides."""
+    try:
+        layout = parse_layout(text, min_side=MIN_SIDE, max_side=MAX_SIDE)
+    except LayoutError as error:
+        raise LayoutError(str(error), field="text") from None
+    table = Rewards(**rewards.model_dump()) if rewards is not None else Rewards()
+    return GridWorld(
+        layout=layout, rewards=table, **{k: v for k, v in rules.items() if v is not None}
+    )
+
+
+def world_from(spec: WorldIn) -> World:
+    """The world a solve or train request asks for."""
+    if spec.text is not None:
+        return designed(
+            spec.text,
+            spec.rewards,
+            danger=spec.danger,
+            slip=spec.slip,
+            max_steps=spec.max_steps,
+            name="design",
+        )
+    world = builtin(spec.map)
+    if isinstance(world, LineWorld):
+        for field in ("danger", "slip"):
+            if getattr(spec, field) is not None:
+                raise ConfigError(
+                    f"{field} does not apply to the 1-D map {spec.map!r}; leave it out",
+                    field=field,
+                )
+    rewards = Rewards(**spec.rewards.model_dump()) if spec.rewards is not None else None
+    if isinstance(world, GridWorld):
+        return world.replace(
+            rewards=rewards, danger=spec.danger, slip=spec.slip, max_steps=spec.max_steps
+        )
+    return world.replace(rewards=rewards, max_steps=spec.max_steps)
+
+
+def compiled(spec: CompileIn) -> GridWorld:
+    return designed(
+        spec.text,
+        spec.rewards,
+        danger=spec.danger,
+        slip=spec.slip,
+        max_steps=spec.max_steps,
+        name=spec.name,
+    )
+
+
+def _rows(world: World) -> list[str]:
+    if isinstance(world, GridWorld):
+        return list(world.layout.rows)
+    cells = ["."] * world.n_states
+    if world.danger is not None:
+        cells[world.danger] = "X"
+    cells[world.start], cells[world.goal] = "S", "G"
+    return ["".join(cells)]
+
+
+def _summary(world: World) -> str:
+    if world.name in BUILTIN_MAPS or world.name in LINE_MAPS:
+        return map_summary(world.name)
+    return "Your own design."
+
+
+def tables(world: World) -> dict[str, Any]:
+    """Everything the page needs to draw ``world`` and step its robot without the server."""
+    mdp = world.mdp()
+    n_rows, n_cols = world.shape
+    events = mdp.event if mdp.event is not None else np.full(mdp.next_state.shape, Event.MOVE)
+    slipped = mdp.slipped if mdp.slipped is not None else np.zeros(mdp.next_state.shape, bool)
+    if isinstance(world, GridWorld):
+        danger, slip = world.danger.value, float(world.slip)
+    else:
+        danger, slip = None, 0.0
+    no_states = np.zeros(mdp.n_states, dtype=bool)
+    return {
+        "name": world.name,
+        "summary": _summary(world),
+        "rows": _rows(world),
+        "n_rows": n_rows,
+        "n_cols": n_cols,
+        "start": mdp.start_state,
+        "rewards": world.rewards.as_dict(),
+        "danger": danger,
+        "slip": slip,
+        "max_steps": world.max_steps,
+        "action_names": list(mdp.action_names),
+        "next_state": mdp.next_state.tolist(),
+        "prob": mdp.prob.tolist(),
+        "reward": mdp.reward.tolist(),
+        "terminated": mdp.terminated.tolist(),
+        "event": [
+            [[_EVENT_LABELS[code] for code in outcomes] for outcomes in row] for row in events
+        ],
+        "slipped": slipped.tolist(),
+        "terminal": (mdp.terminal if mdp.terminal is not None else no_states).tolist(),
+        "blocked": (mdp.blocked if mdp.blocked is not None else no_states).tolist(),
+    }
+
+
+def listing() -> dict[str, Any]:
+    names = map_names()
+    maps = []
+    for name in names:
+        n_rows, n_cols = load_map(name).shape
+        maps.append(
+            {"name": name, "summary": map_summary(name), "n_rows": n_rows, "n_cols": n_cols}
+        )
+    return {"names": names, "maps": maps}

@@ -1,0 +1,239 @@
+"""The HTTP API: maps and their tables, limits, quiz grading, designs, examples."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+
+from rewardlab.envs.maps import map_names
+from rewardlab.web import Settings, create_app
+
+UP, RIGHT, DOWN, LEFT = range(4)
+# One right option per question of the chapter's quiz, in order (q1 … q10).
+RIGHT_ANSWERS = [0, 1, 0, 0, 0, 0, 0, 2, 0, 0]
+
+
+def test_the_map_list_names_every_builtin_map(client: TestClient) -> None:
+    body = client.get("/api/maps").json()
+    assert body["names"] == map_names()
+    chapter = body["maps"][0]
+    assert (chapter["name"], chapter["n_rows"], chapter["n_cols"]) == ("chapter", 5, 5)
+
+
+def test_the_chapter_map_sends_its_rewards_and_tables(client: TestClient) -> None:
+    body = client.get("/api/maps/chapter").json()
+    assert body["rows"] == ["S....", "..X..", ".X...", "...X.", "....G"]
+    chapter_table = {"goal": 10.0, "step": -1.0, "wall": -5.0, "danger": -10.0}
+    assert chapter_table.items() <= body["rewards"].items()
+    assert body["start"] == 0
+    # From the start: up bumps the edge (−5, stays), right moves on (−1).
+    assert (body["next_state"][0][UP], body["reward"][0][UP], body["event"][0][UP]) == (
+        [0],
+        [-5.0],
+        ["wall"],
+    )
+    assert (body["next_state"][0][RIGHT], body["reward"][0][RIGHT]) == ([1], [-1.0])
+    # State 6 is row 1, column 1; the danger cell (1, 2) is to its right.
+    assert body["reward"][6][RIGHT] == [-10.0] and body["event"][6][RIGHT] == ["danger"]
+    assert body["reward"][23][RIGHT] == [10.0] and body["terminated"][23][RIGHT] == [True]
+    assert body["terminal"][24] and not any(body["blocked"])
+
+
+def test_a_slippery_map_sends_three_outcomes_per_move(client: TestClient) -> None:
+    body = client.get("/api/maps/slippery").json()
+    assert body["slip"] == pytest.approx(2 / 3)
+    assert body["prob"][0][RIGHT] == pytest.approx([1 / 3, 1 / 3, 1 / 3])
+    assert body["slipped"][0][RIGHT] == [False, True, True]
+
+
+def test_the_line_map_has_two_actions(client: TestClient) -> None:
+    body = client.get("/api/maps/line").json()
+    assert body["rows"] == ["S...G"] and body["action_names"] == ["left", "right"]
+
+
+def test_an_unknown_map_is_404_and_never_read_from_disk(client: TestClient) -> None:
+    assert client.get("/api/maps/atlantis").status_code == 404
+    response = client.post("/api/solve", json={"map": "/etc/passwd"})
+    assert response.status_code == 422 and response.json()["field"] == "map"
+
+
+def test_compiling_a_design_gives_the_same_tables_as_a_builtin(client: TestClient) -> None:
+    text = "S . . . .\n. . X . .\n. X . . .\n. . . X .\n. . . . G\n"
+    compiled = client.post("/api/maps/compile", json={"text": text, "name": "copy"}).json()
+    builtin = client.get("/api/maps/chapter").json()
+    for table in ("next_state", "prob", "reward", "terminated", "event", "rows"):
+        assert compiled[table] == builtin[table]
+    assert compiled["name"] == "copy"
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        (". . G\n. . .", "no start"),
+        ("S . .\n. . .", "no goal"),
+        ("S # .\n# . G", "no goal can be reached"),
+        ("S . G\n. .", "row 2 has 2 cells"),
+        ("S G", "1 rows"),
+        ("S" + "." * 31 + "G\n" + "." * 33, "33 columns"),
+        ("S . Q\n. . G", "found 'Q'"),
+    ],
+)
+def test_a_broken_design_is_refused_naming_the_text(
+    client: TestClient, text: str, words: str
+) -> None:
+    response = client.post("/api/maps/compile", json={"text": text})
+    assert response.status_code == 422
+    assert response.json()["field"] == "text"
+    assert words in response.json()["message"]
+
+
+@pytest.mark.parametrize(
+    ("body", "field"),
+    [
+        ({"text": "S . G\n. . .", "rewards": {"goal": "NaN"}}, "goal"),
+        ({"text": "S . G\n. . .", "rewards": {"wall": 1e9}}, "wall"),
+        ({"text": "S . G\n. . .", "rewards": {"treasure": 3}}, "treasure"),
+        ({"text": "S . G\n. . .", "slip": 1.0}, "slip"),
+        ({"text": "S . G\n. . .", "danger": "explode"}, "danger"),
+    ],
+)
+def test_bad_rules_are_refused_naming_the_field(
+    client: TestClient, body: dict[str, object], field: str
+) -> None:
+    response = client.post("/api/maps/compile", json=body)
+    assert response.status_code == 422
+    assert response.json()["field"] == field
+
+
+def test_infinity_in_raw_json_is_refused(client: TestClient) -> None:
+    response = client.post(
+        "/api/solve",
+        content=b'{"map": "chapter", "gamma": Infinity}',
+        headers={"content-type": "application/json"},
+    )
+    assert response.status_code == 422 and response.json()["field"] == "gamma"
+
+
+def test_malformed_json_is_400(client: TestClient) -> None:
+    response = client.post(
+        "/api/solve", content=b"{oops", headers={"content-type": "application/json"}
+    )
+    assert response.status_code == 400 and response.json()["field"] == "body"
+
+
+def test_a_body_over_64_kib_is_413(client: TestClient) -> None:
+    response = client.post("/api/maps/compile", json={"text": "." * 70_000})
+    assert response.status_code == 413 and response.json()["field"] == "body"
+
+
+def test_a_chunked_body_over_the_limit_is_413(database_url: str) -> None:
+    small = create_app(Settings(database_url=database_url, max_body_bytes=100))
+    with TestClient(small) as client:
+        chunks = iter([b'{"text": "', b"." * 200, b'"}'])
+        response = client.post(
+            "/api/maps/compile", content=chunks, headers={"content-type": "application/json"}
+        )
+    assert response.status_code == 413
+
+
+def test_solve_gives_the_exact_chapter_values(client: TestClient) -> None:
+    body = client.post("/api/solve", json={"map": "chapter", "gamma": 0.9}).json()
+    # Eight moves: seven at −1, then +10; the start's value discounts them by γ.
+    expected = sum(-(0.9**t) for t in range(7)) + 10 * 0.9**7
+    assert body["v"][0] == pytest.approx(expected)
+    assert body["path"]["reached_goal"] and body["path"]["steps"] == 8
+    assert body["path"]["total_reward"] == 3.0
+    assert body["policy"][24] is None
+
+
+def test_solve_refuses_slip_on_the_line_world(client: TestClient) -> None:
+    response = client.post("/api/solve", json={"map": "line", "slip": 0.2})
+    assert response.status_code == 422 and response.json()["field"] == "slip"
+
+
+def test_the_quiz_is_the_chapters_ten_questions_without_answers(client: TestClient) -> None:
+    body = client.get("/api/quiz").json()
+    questions = body["questions"]
+    assert [q["id"] for q in questions] == [f"q{i}" for i in range(1, 11)]
+    assert questions[0]["text"] == "Reinforcement Learning learns through rewards and penalties."
+    assert questions[0]["options"] == ["True", "False"]
+    assert len(questions[1]["options"]) == 4
+    assert all(set(q) == {"id", "text", "options"} for q in questions)
+    assert body["marks"] == {"right": 1.0, "wrong": -0.5, "blank": 0.0}
+
+
+def test_six_right_two_wrong_two_blank_scores_five(client: TestClient) -> None:
+    answers: dict[str, int | None] = {}
+    for index, right in enumerate(RIGHT_ANSWERS[:6]):
+        answers[f"q{index + 1}"] = right
+    answers["q7"] = 1  # False: wrong
+    answers["q8"] = 0  # a large penalty: wrong
+    answers["q9"] = None
+    body = client.post("/api/quiz/grade", json={"answers": answers, "name": "Ravi"}).json()
+    assert (body["score"], body["correct"], body["wrong"], body["blank"]) == (5.0, 6, 2, 2)
+    verdicts = [item["verdict"] for item in body["feedback"]]
+    assert verdicts == ["correct"] * 6 + ["wrong", "wrong", "blank", "blank"]
+    assert body["feedback"][7]["answer_text"] == "A large positive reward"
+    [stored] = client.get("/api/quiz/attempts").json()["attempts"]
+    assert (stored["id"], stored["name"], stored["score"]) == (body["attempt_id"], "Ravi", 5.0)
+    assert stored["answers"]["q8"] == 0
+
+
+@pytest.mark.parametrize(
+    "answers", [{"q11": 0}, {"q1": 2}, {"q2": -1}, {"q1": "True"}, {"q1": True}]
+)
+def test_bad_answers_are_refused(client: TestClient, answers: dict[str, object]) -> None:
+    response = client.post("/api/quiz/grade", json={"answers": answers})
+    assert response.status_code == 422
+    assert response.json()["field"] in {"answers", "q1", "q2"}
+
+
+def test_an_attempt_survives_a_restart(database_url: str) -> None:
+    with TestClient(create_app(Settings(database_url=database_url))) as first:
+        first.post("/api/quiz/grade", json={"answers": {"q1": 0}, "name": "Mei"})
+    with TestClient(create_app(Settings(database_url=database_url))) as second:
+        [attempt] = second.get("/api/quiz/attempts").json()["attempts"]
+    assert (attempt["name"], attempt["score"]) == ("Mei", 1.0)
+
+
+def test_designs_are_saved_normalised_and_reloaded(client: TestClient) -> None:
+    saved = client.post(
+        "/api/designs", json={"name": " door ", "text": "S..\n.#G", "rewards": {"goal": 20}}
+    ).json()
+    assert saved["name"] == "door" and saved["text"] == "S . .\n. # G\n"
+    assert saved["rewards"]["goal"] == 20.0 and saved["rewards"]["step"] == -1.0
+    assert [d["name"] for d in client.get("/api/designs").json()["designs"]] == ["door"]
+    assert client.get(f"/api/designs/{saved['id']}").json()["text"] == "S . .\n. # G\n"
+    assert client.get("/api/designs/999").status_code == 404
+
+
+def test_an_invalid_design_is_not_saved(client: TestClient) -> None:
+    response = client.post("/api/designs", json={"name": "bad", "text": "S . .\n. . ."})
+    assert response.status_code == 422 and response.json()["field"] == "text"
+    assert client.get("/api/designs").json()["designs"] == []
+
+
+def test_the_examples_carry_their_real_output(client: TestClient) -> None:
+    examples = client.get("/api/examples").json()["examples"]
+    assert [e["id"] for e in examples] == ["8.10", "8.11", "8.12", "8.13", "activity-3"]
+    one_update = client.get("/api/examples/8.12").json()
+    assert one_update["output"] == "Updated Q-Value: 1.4500000000000002\n"
+    assert client.get("/api/examples/9.99").status_code == 404
+
+
+def test_the_page_and_its_modules_are_served_from_the_package(
+    client: TestClient, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    page = client.get("/")
+    assert page.status_code == 200 and 'data-testid="grid"' in page.text
+    assert client.get("/js/main.js").headers["content-type"].startswith("text/javascript")
+
+
+def test_the_openapi_schema_lists_the_refusals(client: TestClient) -> None:
+    paths = client.get("/openapi.json").json()["paths"]
+    for path in ("/api/train", "/api/solve", "/api/maps/compile", "/api/quiz/grade"):
+        assert {"200", "400", "413", "422"} <= set(paths[path]["post"]["responses"])
+    assert "404" in paths["/api/maps/{name}"]["get"]["responses"]
