@@ -6,8 +6,15 @@ n_outcomes + k``) and small integers, so the same source runs under CPython on l
 :mod:`rewardlab.fast`), giving bit-identical results for the same seed.
 
 Random numbers come from a NumPy ``Generator`` in blocks: ``buf`` holds uniforms in
-[0, 1), ``cursor[0]`` says how many are used, and :func:`refill` draws the next block.
-Integers are made from uniforms (``int(u * n)``), so both engines consume one stream.
+[0, 1) and ``at`` is the next unused one, so a draw is ``u = buf[at]`` then ``at += 1``.
+Before each step the kernel makes sure at least :data:`DRAWS_PER_STEP` are left
+(:func:`top_up` moves the unused ones to the front and draws the rest), so the helpers
+never need the generator. Integers are made from uniforms (``int(u * n)``), and the
+numbers are used in exactly the generator's order, so both engines consume one stream.
+
+The helpers take ``at`` and hand back the advanced position: numba keeps it in a
+register, and passing the generator or a one-element cursor array into every helper made
+the compiled loop several times slower (measured: about 13 M against 60 M steps/s).
 """
 
 from __future__ import annotations
@@ -26,25 +33,28 @@ TRACE_FLOATS = 5
 """Per recorded update: reward, old_q, future, target, new_q."""
 
 RNG_BLOCK = 4096
+DRAWS_PER_STEP = 8
+"""Uniforms kept ready before a step, which uses at most 5: the ε test and the random or
+tie-broken action, the outcome, then Double Q's coin and tie-break or SARSA's next
+action (two more)."""
 
 
-def refill(buf: Any, rng: Any) -> None:
-    """Draw the next block of uniforms (numba swaps in an array version)."""
-    buf[:] = rng.random(len(buf)).tolist()
+def top_up(buf: Any, at: int, rng: Any) -> int:
+    """Keep the unused uniforms ``buf[at:]``, refill the rest of the block, return 0.
+
+    (numba swaps in an array version.)
+    """
+    rest = len(buf) - at
+    buf[:rest] = buf[at:]
+    buf[rest:] = rng.random(at).tolist()
+    return 0
 
 
-def uniform(buf: Any, cursor: Any, rng: Any) -> float:
-    """The next uniform number in [0, 1) from the block, refilling it when used up."""
-    i = cursor[0]
-    if i == len(buf):
-        refill(buf, rng)
-        i = 0
-    cursor[0] = i + 1
-    return buf[i]  # type: ignore[no-any-return]
+def pick_greedy(q: Any, base: int, n_actions: int, buf: Any, at: int) -> tuple[int, int]:
+    """The best action at ``q[base : base + n_actions]``, ties broken uniformly at random.
 
-
-def greedy(q: Any, base: int, n_actions: int, buf: Any, cursor: Any, rng: Any) -> int:
-    """The best action at ``q[base : base + n_actions]``, ties broken uniformly at random."""
+    Returns ``(action, at)``; a uniform is drawn only when there is a tie.
+    """
     best = q[base]
     best_action = 0
     count = 1
@@ -56,18 +66,19 @@ def greedy(q: Any, base: int, n_actions: int, buf: Any, cursor: Any, rng: Any) -
             count = 1
         elif value == best:
             count += 1
-    if count == 1:
-        return best_action
-    pick = int(uniform(buf, cursor, rng) * count)
-    for a in range(n_actions):
-        if q[base + a] == best:
-            if pick == 0:
-                return a
-            pick -= 1
-    return best_action
+    if count > 1:
+        pick = int(buf[at] * count)
+        at += 1
+        for a in range(n_actions):
+            if q[base + a] == best:
+                if pick == 0:
+                    best_action = a
+                    break
+                pick -= 1
+    return best_action, at
 
 
-def choose(
+def pick_action(
     q: Any,
     base: int,
     n_actions: int,
@@ -75,36 +86,47 @@ def choose(
     softmax: bool,
     temperature: float,
     buf: Any,
-    cursor: Any,
-    rng: Any,
-) -> tuple[int, int]:
-    """Behaviour policy: ε-greedy (or softmax). Returns (action, 1 if it explored else 0)."""
+    at: int,
+) -> tuple[int, int, int]:
+    """Behaviour policy: ε-greedy (or softmax). Returns ``(action, explored, at)``.
+
+    ``explored`` is 1 when the action was not a greedy one.
+    """
     if softmax:
-        top = q[base]
-        for a in range(1, n_actions):
-            top = max(top, q[base + a])
+        top = best_value(q, base, n_actions)
         total = 0.0
         for a in range(n_actions):
             total += math.exp((q[base + a] - top) / temperature)
-        u = uniform(buf, cursor, rng) * total
+        u = buf[at] * total
+        at += 1
         acc = 0.0
-        chosen = n_actions - 1
+        action = n_actions - 1
         for a in range(n_actions):
             acc += math.exp((q[base + a] - top) / temperature)
             if u < acc:
-                chosen = a
+                action = a
                 break
-        return chosen, 1 if q[base + chosen] < top else 0
-    if uniform(buf, cursor, rng) < epsilon:
-        return int(uniform(buf, cursor, rng) * n_actions), 1
-    return greedy(q, base, n_actions, buf, cursor, rng), 0
+        explored = 1 if q[base + action] < top else 0
+    else:
+        u = buf[at]
+        at += 1
+        if u < epsilon:
+            action = int(buf[at] * n_actions)
+            at += 1
+            explored = 1
+        else:
+            action, at = pick_greedy(q, base, n_actions, buf, at)
+            explored = 0
+    return action, explored, at
 
 
 def best_value(q: Any, base: int, n_actions: int) -> float:
     """``max_a Q(s, a)``."""
     top = q[base]
     for a in range(1, n_actions):
-        top = max(top, q[base + a])
+        value = q[base + a]
+        if value > top:
+            top = value
     return top  # type: ignore[no-any-return]
 
 
@@ -128,6 +150,43 @@ def expected_value(
     return epsilon * (mean / n_actions) + (1.0 - epsilon) * top
 
 
+def uniform(buf: Any, cursor: Any, rng: Any) -> float:
+    """The next uniform, for step-by-step loops outside the kernel (``cursor[0]`` is ``at``)."""
+    if cursor[0] == len(buf):
+        cursor[0] = top_up(buf, cursor[0], rng)
+    u = buf[cursor[0]]
+    cursor[0] += 1
+    return u  # type: ignore[no-any-return]
+
+
+def greedy(q: Any, base: int, n_actions: int, buf: Any, cursor: Any, rng: Any) -> int:
+    """:func:`pick_greedy` for step-by-step loops outside the kernel."""
+    if cursor[0] > len(buf) - DRAWS_PER_STEP:
+        cursor[0] = top_up(buf, cursor[0], rng)
+    action, cursor[0] = pick_greedy(q, base, n_actions, buf, cursor[0])
+    return action
+
+
+def choose(
+    q: Any,
+    base: int,
+    n_actions: int,
+    epsilon: float,
+    softmax: bool,
+    temperature: float,
+    buf: Any,
+    cursor: Any,
+    rng: Any,
+) -> tuple[int, int]:
+    """:func:`pick_action` for step-by-step loops outside the kernel: ``(action, explored)``."""
+    if cursor[0] > len(buf) - DRAWS_PER_STEP:
+        cursor[0] = top_up(buf, cursor[0], rng)
+    action, explored, cursor[0] = pick_action(
+        q, base, n_actions, epsilon, softmax, temperature, buf, cursor[0]
+    )
+    return action, explored
+
+
 def td_kernel(
     algo: int,
     next_state: Any,
@@ -135,13 +194,12 @@ def td_kernel(
     reward: Any,
     terminated: Any,
     goal: Any,
+    n_states: int,
     n_actions: int,
     n_outcomes: int,
     start_state: int,
     start_cum: Any,
     q: Any,
-    q2: Any,
-    q_sum: Any,
     epsilons: Any,
     softmax: bool,
     temperature: float,
@@ -149,7 +207,7 @@ def td_kernel(
     gamma: float,
     max_steps: int,
     buf: Any,
-    cursor: Any,
+    at: int,
     rng: Any,
     returns: Any,
     lengths: Any,
@@ -158,29 +216,38 @@ def td_kernel(
     trace_ints: Any,
     trace_floats: Any,
 ) -> int:
-    """Train for ``len(epsilons)`` episodes, updating ``q`` (and ``q2``) in place.
+    """Train for ``len(epsilons)`` episodes, updating ``q`` in place.
 
     The update of every algorithm is ``Q(s,a) ← Q(s,a) + α [r + γ·future − Q(s,a)]``;
     only ``future`` differs: ``max_a' Q(s',a')`` (Q-learning), ``Q(s',a')`` for the action
     actually taken next (SARSA), ``Σ π(a'|s') Q(s',a')`` (Expected SARSA), or the other
     table's value of this table's best action (Double Q, which updates one of its two
-    tables at random). After a terminal step there is no future. Per-episode results go to
-    ``returns``, ``lengths``, ``successes`` and ``explored``; the first updates are
-    recorded in ``trace_ints``/``trace_floats``. Returns how many updates were recorded.
+    tables at random). After a terminal step there is no future.
+
+    ``q`` is flat, ``n_states * n_actions`` long; for Double Q it holds three such tables
+    one after another, Q_A, Q_B and their sum (which the behaviour policy reads), and the
+    tables are addressed by offset rather than by swapping arrays, which numba compiles
+    into a much slower loop. Per-episode results go to ``returns``, ``lengths``,
+    ``successes`` and ``explored``; the first updates are recorded in
+    ``trace_ints``/``trace_floats``. Returns how many updates were recorded.
     """
+    n_pairs = n_states * n_actions
+    block = len(buf)
     trace_capacity = len(trace_ints) // TRACE_INTS
     recorded = 0
-    n_states = len(start_cum)
+    behaviour = 2 * n_pairs if algo == DOUBLE_Q else 0
     for episode in range(len(epsilons)):
         epsilon = epsilons[episode]
         if start_state >= 0:
             state = start_state
         else:
-            u = uniform(buf, cursor, rng)
+            if at == block:
+                at = top_up(buf, at, rng)
+            u = buf[at]
+            at += 1
             state = 0
             while state < n_states - 1 and u >= start_cum[state]:
                 state += 1
-        behaviour = q_sum if algo == DOUBLE_Q else q
         action = -1
         was_explored = 0
         total = 0.0
@@ -188,24 +255,26 @@ def td_kernel(
         success = False
         explored_steps = 0
         while steps < max_steps:
+            if at > block - DRAWS_PER_STEP:
+                at = top_up(buf, at, rng)
             if action < 0:
-                action, was_explored = choose(
-                    behaviour,
-                    state * n_actions,
+                action, was_explored, at = pick_action(
+                    q,
+                    behaviour + state * n_actions,
                     n_actions,
                     epsilon,
                     softmax,
                     temperature,
                     buf,
-                    cursor,
-                    rng,
+                    at,
                 )
             explored_steps += was_explored
             index = state * n_actions + action
             outcome = index * n_outcomes
             k = 0
             if n_outcomes > 1:
-                u = uniform(buf, cursor, rng)
+                u = buf[at]
+                at += 1
                 while k < n_outcomes - 1 and u >= cum_prob[outcome + k]:
                     k += 1
             following = next_state[outcome + k]
@@ -216,46 +285,49 @@ def td_kernel(
             next_base = following * n_actions
             next_action = -1
             next_explored = 0
-            table = q
-            other = q2
-            if algo == DOUBLE_Q and uniform(buf, cursor, rng) >= 0.5:
-                table = q2
-                other = q
+            table = 0
+            if algo == DOUBLE_Q:
+                # A fair coin says which of the two tables this step updates.
+                if buf[at] >= 0.5:
+                    table = n_pairs
+                at += 1
             if ended:
                 future = 0.0
             elif algo == Q_LEARNING:
                 future = best_value(q, next_base, n_actions)
             elif algo == SARSA:
-                next_action, next_explored = choose(
-                    q, next_base, n_actions, epsilon, softmax, temperature, buf, cursor, rng
+                next_action, next_explored, at = pick_action(
+                    q, next_base, n_actions, epsilon, softmax, temperature, buf, at
                 )
                 future = q[next_base + next_action]
             elif algo == EXPECTED_SARSA:
                 future = expected_value(q, next_base, n_actions, epsilon, softmax, temperature)
             else:
-                future = other[next_base + greedy(table, next_base, n_actions, buf, cursor, rng)]
+                # Double Q: this table picks the best next action, the other one values it.
+                best_next, at = pick_greedy(q, table + next_base, n_actions, buf, at)
+                future = q[n_pairs - table + next_base + best_next]
             target = r if ended else r + gamma * future
-            old = table[index]
+            old = q[table + index]
             new = old + alpha * (target - old)
-            table[index] = new
+            q[table + index] = new
             if algo == DOUBLE_Q:
-                q_sum[index] = q[index] + q2[index]
+                q[behaviour + index] = q[index] + q[n_pairs + index]
             if recorded < trace_capacity:
-                at = recorded * TRACE_INTS
-                trace_ints[at] = episode
-                trace_ints[at + 1] = steps - 1
-                trace_ints[at + 2] = state
-                trace_ints[at + 3] = action
-                trace_ints[at + 4] = following
-                trace_ints[at + 5] = 1 if ended else 0
-                trace_ints[at + 6] = was_explored
-                trace_ints[at + 7] = k
-                at = recorded * TRACE_FLOATS
-                trace_floats[at] = r
-                trace_floats[at + 1] = old
-                trace_floats[at + 2] = future
-                trace_floats[at + 3] = target
-                trace_floats[at + 4] = new
+                at_int = recorded * TRACE_INTS
+                trace_ints[at_int] = episode
+                trace_ints[at_int + 1] = steps - 1
+                trace_ints[at_int + 2] = state
+                trace_ints[at_int + 3] = action
+                trace_ints[at_int + 4] = following
+                trace_ints[at_int + 5] = 1 if ended else 0
+                trace_ints[at_int + 6] = was_explored
+                trace_ints[at_int + 7] = k
+                at_float = recorded * TRACE_FLOATS
+                trace_floats[at_float] = r
+                trace_floats[at_float + 1] = old
+                trace_floats[at_float + 2] = future
+                trace_floats[at_float + 3] = target
+                trace_floats[at_float + 4] = new
                 recorded += 1
             if ended:
                 success = goal[outcome + k]

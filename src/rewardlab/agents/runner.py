@@ -47,6 +47,46 @@ def pick_backend(backend: str, mdp: TabularMDP, config: TDConfig) -> str:
     return "numba" if big and numba_available() else "python"
 
 
+def kernel_inputs(
+    algo: int, mdp: TabularMDP, config: TDConfig, rng: np.random.Generator, trace: int
+) -> dict[str, Any]:
+    """Every argument of :func:`rewardlab.agents.kernel.td_kernel`, as NumPy arrays and scalars."""
+    n_pairs = mdp.n_states * mdp.n_actions
+    n = config.episodes
+    q = np.full(n_pairs * (3 if algo == kernel.DOUBLE_Q else 1), config.q_init)
+    if algo == kernel.DOUBLE_Q:
+        q[2 * n_pairs :] = 2 * config.q_init
+    return {
+        "algo": algo,
+        "next_state": mdp.next_state.ravel(),
+        "cum_prob": np.cumsum(mdp.prob, axis=2).ravel(),
+        "reward": mdp.reward.ravel(),
+        "terminated": mdp.terminated.ravel(),
+        "goal": goal_outcomes(mdp).ravel(),
+        "n_states": mdp.n_states,
+        "n_actions": mdp.n_actions,
+        "n_outcomes": mdp.n_outcomes,
+        "start_state": mdp.start_state if mdp.start.max() == 1.0 else -1,
+        "start_cum": np.cumsum(mdp.start),
+        "q": q,
+        "epsilons": epsilon_per_episode(config),
+        "softmax": config.schedule == "softmax",
+        "temperature": config.temperature,
+        "alpha": config.alpha,
+        "gamma": config.gamma,
+        "max_steps": step_cap(mdp, config),
+        "buf": np.zeros(kernel.RNG_BLOCK),
+        "at": kernel.RNG_BLOCK,
+        "rng": rng,
+        "returns": np.zeros(n),
+        "lengths": np.zeros(n, dtype=np.int64),
+        "successes": np.zeros(n, dtype=np.bool_),
+        "explored": np.zeros(n, dtype=np.int64),
+        "trace_ints": np.zeros(trace * kernel.TRACE_INTS, dtype=np.int64),
+        "trace_floats": np.zeros(trace * kernel.TRACE_FLOATS),
+    }
+
+
 def run_td(
     algo: int,
     name: str,
@@ -57,61 +97,34 @@ def run_td(
     backend: str = "auto",
     trace: int = 0,
 ) -> TrainResult:
-    """Train one of the TD learners of :mod:`rewardlab.agents.kernel` on ``mdp``."""
+    """Train one of the TD learners of :mod:`rewardlab.agents.kernel` on ``mdp``.
+
+    ``seconds`` times the training loop only: the numba kernel is compiled (or loaded
+    from numba's cache) before the clock starts.
+    """
     engine = pick_backend(backend, mdp, config)
     rng = training_rng(seed)
     if isinstance(trace, bool) or not isinstance(trace, int) or trace < 0:
         raise ConfigError(f"trace must be a whole number ≥ 0, got {trace!r}", field="trace")
-    n_states, n_actions = mdp.n_states, mdp.n_actions
-    epsilons = epsilon_per_episode(config)
-    n = config.episodes
-    start_state = mdp.start_state if mdp.start.max() == 1.0 else -1
-    arrays: dict[str, Any] = {
-        "next_state": mdp.next_state.ravel(),
-        "cum_prob": np.cumsum(mdp.prob, axis=2).ravel(),
-        "reward": mdp.reward.ravel(),
-        "terminated": mdp.terminated.ravel(),
-        "goal": goal_outcomes(mdp).ravel(),
-        "start_cum": np.cumsum(mdp.start),
-        "q": np.full(n_states * n_actions, config.q_init),
-        "q2": np.full(n_states * n_actions, config.q_init),
-        "q_sum": np.full(n_states * n_actions, 2 * config.q_init),
-        "epsilons": epsilons,
-        "buf": np.zeros(kernel.RNG_BLOCK),
-        "cursor": np.array([kernel.RNG_BLOCK], dtype=np.int64),
-        "returns": np.zeros(n),
-        "lengths": np.zeros(n, dtype=np.int64),
-        "successes": np.zeros(n, dtype=np.bool_),
-        "explored": np.zeros(n, dtype=np.int64),
-        "trace_ints": np.zeros(trace * kernel.TRACE_INTS, dtype=np.int64),
-        "trace_floats": np.zeros(trace * kernel.TRACE_FLOATS),
-    }
+    inputs = kernel_inputs(algo, mdp, config, rng, trace)
     if engine == "python":
         # CPython indexes lists several times faster than NumPy arrays.
-        arrays = {key: value.tolist() for key, value in arrays.items()}
+        inputs = {
+            key: value.tolist() if isinstance(value, np.ndarray) else value
+            for key, value in inputs.items()
+        }
         run: Any = kernel.td_kernel
     else:
         from rewardlab.fast import numba_td_kernel
 
         run = numba_td_kernel()
-    scalars: dict[str, Any] = {
-        "algo": algo,
-        "n_actions": n_actions,
-        "n_outcomes": mdp.n_outcomes,
-        "start_state": start_state,
-        "softmax": config.schedule == "softmax",
-        "temperature": config.temperature,
-        "alpha": config.alpha,
-        "gamma": config.gamma,
-        "max_steps": step_cap(mdp, config),
-        "rng": rng,
-    }
     started = time.perf_counter()
-    recorded = run(**arrays, **scalars)
+    recorded = run(**inputs)
     seconds = time.perf_counter() - started
-    q = np.asarray(arrays["q"], dtype=np.float64).reshape(n_states, n_actions)
-    if algo == kernel.DOUBLE_Q:
-        q = (q + np.asarray(arrays["q2"]).reshape(n_states, n_actions)) / 2
+    n_states, n_actions = mdp.n_states, mdp.n_actions
+    tables = np.asarray(inputs["q"], dtype=np.float64).reshape(-1, n_states, n_actions)
+    # Double Q's estimate is the mean of its two tables (the third one is their sum).
+    q = tables[0] if algo != kernel.DOUBLE_Q else (tables[0] + tables[1]) / 2
     return TrainResult(
         algo=name,
         config=config,
@@ -119,14 +132,14 @@ def run_td(
         backend=engine,
         seconds=seconds,
         q=q,
-        returns=np.asarray(arrays["returns"], dtype=np.float64),
-        lengths=np.asarray(arrays["lengths"], dtype=np.int64),
-        epsilons=epsilons,
-        successes=np.asarray(arrays["successes"], dtype=np.bool_),
-        explored=np.asarray(arrays["explored"], dtype=np.int64),
+        returns=np.asarray(inputs["returns"], dtype=np.float64),
+        lengths=np.asarray(inputs["lengths"], dtype=np.int64),
+        epsilons=np.asarray(inputs["epsilons"], dtype=np.float64),
+        successes=np.asarray(inputs["successes"], dtype=np.bool_),
+        explored=np.asarray(inputs["explored"], dtype=np.int64),
         mdp=mdp,
         env_name=mdp.name,
-        trace=_trace_records(mdp, arrays, int(recorded), config),
+        trace=_trace_records(mdp, inputs, int(recorded), config),
     )
 
 

@@ -1,8 +1,16 @@
 """Compile :mod:`rewardlab.agents.kernel` with numba, helpers and all.
 
-The kernel's source calls its helpers (``uniform``, ``greedy``, …) by global name. numba
-resolves globals when it compiles, so each function is rebuilt over a namespace where
-those names are already compiled: one source, two engines.
+The kernel's source calls its helpers (``pick_action``, ``best_value``, …) by global
+name. numba resolves globals when it compiles, so each function is rebuilt over a
+namespace where those names are already compiled: one source, two engines. numba's disk
+cache (``cache=True``) keys each function by its source file and name, so a second
+process loads the machine code instead of compiling it.
+
+Everything is compiled with ``_nrt=False`` (no reference counting): the kernel only
+reads and writes arrays its caller owns and allocates nothing, and numba otherwise
+increments and decrements the counts of ``q`` and ``buf`` at every inlined helper call,
+which cost more than the step itself (measured on FrozenLake 8×8: about 29 M steps/s with
+counting, 55 M without).
 """
 
 from __future__ import annotations
@@ -14,22 +22,32 @@ import numba
 
 from rewardlab.agents import kernel
 
-HELPERS = ("uniform", "greedy", "choose", "best_value", "expected_value")
+HELPERS = ("best_value", "pick_greedy", "pick_action", "expected_value")
+"""In dependency order: each is compiled after the helpers it calls."""
 
 
-def _refill(buf: Any, rng: Any) -> None:
-    buf[:] = rng.random(buf.shape[0])
+_OPTIONS: dict[str, Any] = {"cache": True, "_nrt": False}
+
+
+def _top_up(buf: Any, at: int, rng: Any) -> int:
+    # One number at a time: without reference counting the kernel must not allocate, and
+    # PCG64 yields the same doubles one by one as in a block.
+    rest = buf.shape[0] - at
+    for i in range(rest):
+        buf[i] = buf[at + i]
+    for i in range(rest, buf.shape[0]):
+        buf[i] = rng.random()
+    return 0
 
 
 def compile_kernel() -> Any:
     """``td_kernel`` compiled with its helpers (cached on disk by numba)."""
     namespace: dict[str, Any] = dict(vars(kernel))
-    namespace["refill"] = numba.njit(cache=True)(_refill)
+    namespace["top_up"] = numba.njit(**_OPTIONS)(_top_up)
     for name in HELPERS:
-        namespace[name] = numba.njit(cache=True, inline="always")(
-            _rebind(getattr(kernel, name), namespace)
-        )
-    return numba.njit(cache=True)(_rebind(kernel.td_kernel, namespace))
+        helper = _rebind(getattr(kernel, name), namespace)
+        namespace[name] = numba.njit(inline="always", **_OPTIONS)(helper)
+    return numba.njit(**_OPTIONS)(_rebind(kernel.td_kernel, namespace))
 
 
 def _rebind(function: Any, namespace: dict[str, Any]) -> Any:
