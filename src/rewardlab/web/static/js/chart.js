@@ -41,7 +41,10 @@ export function drawCurve(box, returns) {
   for (const value of [low, high]) {
     svg.append(element("text", { x: pad.left - 6, y: y(value) + 4, "text-anchor": "end", class: "tick" }, value.toFixed(0)));
   }
-  svg.append(element("text", { x: pad.left - 6, y: y(0) + 4, "text-anchor": "end", class: "tick" }, "0"));
+  // A "0" tick only where it does not collide with the low or high one.
+  if (Math.min(y(0) - y(high), y(low) - y(0)) > 16) {
+    svg.append(element("text", { x: pad.left - 6, y: y(0) + 4, "text-anchor": "end", class: "tick" }, "0"));
+  }
   const path = (values) => values.map((value, index) => `${index ? "L" : "M"}${x(index).toFixed(1)},${y(value).toFixed(1)}`).join("");
   svg.append(element("path", { d: path(returns), class: "raw" }));
   svg.append(element("path", { d: path(smooth), class: "smooth" }));
