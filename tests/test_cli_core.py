@@ -17,7 +17,10 @@ UNSEEN_MAP = "S . . # . .\n. # . . X .\n. # X . # .\n. . . # . G\n"
 def rewardlab(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
         [sys.executable, "-c", "from rewardlab.cli import main; main()", *args],
-        capture_output=True, text=True, timeout=120, check=False,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
     )
 
 
@@ -41,8 +44,18 @@ def test_train_json_has_designs_fields() -> None:
     done = rewardlab("train", "--map", "chapter", "--episodes", "300", "--seed", "1", "--json")
     assert done.returncode == 0, done.stderr
     payload = json.loads(done.stdout)
-    for field in ("q", "returns", "lengths", "policy", "path", "success_rate", "optimal",
-                  "steps", "seconds", "backend"):
+    for field in (
+        "q",
+        "returns",
+        "lengths",
+        "policy",
+        "path",
+        "success_rate",
+        "optimal",
+        "steps",
+        "seconds",
+        "backend",
+    ):
         assert field in payload
     assert len(payload["q"]) == 25 and len(payload["returns"]) == 300
     assert payload["path"][0] == 0 and payload["path"][-1] == 24
@@ -50,8 +63,18 @@ def test_train_json_has_designs_fields() -> None:
 
 
 def test_train_on_a_gymnasium_env_with_kwargs() -> None:
-    done = rewardlab("train", "--env", "FrozenLake-v1", "--env-kwargs", '{"is_slippery": false}',
-                     "--episodes", "500", "--gamma", "0.99", "--json")
+    done = rewardlab(
+        "train",
+        "--env",
+        "FrozenLake-v1",
+        "--env-kwargs",
+        '{"is_slippery": false}',
+        "--episodes",
+        "500",
+        "--gamma",
+        "0.99",
+        "--json",
+    )
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["path"][-1] == 15
 
@@ -67,7 +90,10 @@ def test_train_on_a_gymnasium_env_with_kwargs() -> None:
         (["train", "--episodes", "0"], "error: episodes must be a whole number ≥ 1, got 0"),
         (["train", "--algo", "magic"], "error: unknown algorithm 'magic'"),
         (["train", "--env", "NoSuchEnv-v0"], "error: cannot make Gymnasium env 'NoSuchEnv-v0'"),
-        (["train", "--env", "FrozenLake-v1", "--env-kwargs", "{oops"], "error: --env-kwargs must be a JSON"),
+        (
+            ["train", "--env", "FrozenLake-v1", "--env-kwargs", "{oops"],
+            "error: --env-kwargs must be a JSON",
+        ),
         (["train", "--episodes", "many"], "error: Invalid value for '--episodes'"),
         (["examples", "9.9"], "error: no example '9.9'"),
     ],

@@ -20,7 +20,10 @@ def test_8_10_prints_four_lines_per_step() -> None:
     assert lines[:4] == ["Robot moved to position: 1", "Reward: -1", "Total Reward: -1", "-----"]
     assert lines[4:6] == ["Robot entered danger.", "Reward: -10"]
     assert [line for line in lines if line.startswith("Total")] == [
-        "Total Reward: -1", "Total Reward: -11", "Total Reward: -12", "Total Reward: -2",
+        "Total Reward: -1",
+        "Total Reward: -11",
+        "Total Reward: -12",
+        "Total Reward: -2",
     ]
     assert len(lines) == 16
 
@@ -38,7 +41,11 @@ def test_8_12_prints_the_real_floating_point_result() -> None:
 
 def test_8_13_is_seeded_and_compared_with_q_star() -> None:
     state = random.getstate()
-    first, again, other = run_example("8.13", seed=0), run_example("8.13", seed=0), run_example("8.13", seed=1)
+    first, again, other = (
+        run_example("8.13", seed=0),
+        run_example("8.13", seed=0),
+        run_example("8.13", seed=1),
+    )
     assert random.getstate() == state  # the chapter's `import random` got a private generator
     assert first.output == again.output != other.output
     assert first.output.startswith("Trained Q-Table:\n[[")

@@ -14,7 +14,9 @@ ALL_ALGOS = [*TD_ALGOS, "monte_carlo"]
 
 @pytest.mark.parametrize("algo", ALL_ALGOS)
 def test_each_learner_finds_the_optimal_policy_on_the_chapter_map(algo: str) -> None:
-    optimal = [rl.train("chapter", algo=algo, episodes=500, seed=seed).optimal for seed in range(10)]
+    optimal = [
+        rl.train("chapter", algo=algo, episodes=500, seed=seed).optimal for seed in range(10)
+    ]
     assert sum(optimal) >= 8, optimal
 
 
@@ -173,8 +175,15 @@ def test_a_planted_pickle_is_refused_and_never_run(tmp_path) -> None:  # type: i
     planted.write_bytes(pickle.dumps(Payload()))
     with pytest.raises(rl.RunFileError, match="pickled data is refused"):
         rl.load_run(planted)
-    arrays = {name: np.zeros(1) for name in ("returns", "lengths", "epsilons", "successes", "explored")}
-    np.savez(tmp_path / "object.npz", q=np.array([Payload()], dtype=object), meta=np.array("{}"), **arrays)
+    arrays = {
+        name: np.zeros(1) for name in ("returns", "lengths", "epsilons", "successes", "explored")
+    }
+    np.savez(
+        tmp_path / "object.npz",
+        q=np.array([Payload()], dtype=object),
+        meta=np.array("{}"),
+        **arrays,
+    )
     with pytest.raises(rl.RunFileError):
         rl.load_run(tmp_path / "object.npz")
     assert not marker.exists()
@@ -221,6 +230,15 @@ def test_q_learning_learns_unseen_maps_for_nine_seeds_in_ten() -> None:
 def test_sarsa_earns_more_online_than_q_learning_on_the_cliff() -> None:
     env = gym.make("CliffWalking-v1")
     settings = {"episodes": 500, "alpha": 0.5, "gamma": 1.0, "epsilon": 0.1}
-    q = np.mean([rl.train(env, algo="q_learning", seed=s, **settings).returns for s in range(20)], 0)
+    q = np.mean(
+        [rl.train(env, algo="q_learning", seed=s, **settings).returns for s in range(20)], 0
+    )
     sarsa = np.mean([rl.train(env, algo="sarsa", seed=s, **settings).returns for s in range(20)], 0)
     assert sarsa[100:].mean() > -35 > -45 > q[100:].mean()
+
+
+def test_policy_agreement_counts_states_with_an_optimal_greedy_action() -> None:
+    untrained = rl.train("line", episodes=1, seed=0)
+    trained = rl.train("line", episodes=300, seed=0, epsilon=0.3)
+    assert trained.policy_agreement() == 1.0
+    assert untrained.policy_agreement() is not None and untrained.policy_agreement() < 1.0

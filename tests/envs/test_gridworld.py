@@ -33,10 +33,16 @@ def test_the_chapter_reward_table() -> None:
 def test_danger_can_end_the_episode_or_send_the_robot_back() -> None:
     text = "S . X\n. . G"
     assert outcome(rl.GridWorld.from_text(text, danger="end"), 1, RIGHT) == (
-        2, -10.0, True, Event.DANGER,
+        2,
+        -10.0,
+        True,
+        Event.DANGER,
     )
     assert outcome(rl.GridWorld.from_text(text, danger="restart"), 1, RIGHT) == (
-        0, -10.0, False, Event.DANGER,
+        0,
+        -10.0,
+        False,
+        Event.DANGER,
     )
 
 
@@ -90,4 +96,8 @@ def test_line_world_follows_the_chapter_code() -> None:
     assert mdp.n_actions == 2
     assert (mdp.next_state[0, 0, 0], mdp.reward[0, 0, 0]) == (0, -1.0)  # max(0, s − 1)
     assert (mdp.next_state[1, 1, 0], mdp.reward[1, 1, 0]) == (2, -10.0)
-    assert (mdp.next_state[3, 1, 0], mdp.reward[3, 1, 0], mdp.terminated[3, 1, 0]) == (4, 10.0, True)
+    assert (mdp.next_state[3, 1, 0], mdp.reward[3, 1, 0], mdp.terminated[3, 1, 0]) == (
+        4,
+        10.0,
+        True,
+    )

@@ -61,5 +61,7 @@ def test_gamma_out_of_range_is_refused() -> None:
 
 def test_divergence_is_reported_not_hidden() -> None:
     wandering_pays = rl.load_map("chapter", rewards=rl.Rewards(step=1.0, wall=1.0))
-    with pytest.raises(rl.ConvergenceError, match="with gamma = 1 every episode must be able to end"):
+    with pytest.raises(
+        rl.ConvergenceError, match="with gamma = 1 every episode must be able to end"
+    ):
         rl.value_iteration(wandering_pays, gamma=1.0, max_iterations=500)

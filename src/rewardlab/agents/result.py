@@ -97,9 +97,8 @@ class TrainResult:
 
         best = value_iteration(self.mdp, gamma=self.config.gamma).optimal_actions()
         states = np.flatnonzero(~self.mdp.terminal_mask)
-        chosen = optimal_action_mask(self.q)[states]
-        agree = np.any(chosen & best[states], axis=1) & (chosen.sum(axis=1) == 1)
-        return float(agree.mean())
+        chosen = greedy_policy(self.q, self.mdp)[states]
+        return float(best[states, chosen].mean())
 
     def evaluate(self, episodes: int = 100, *, seed: int = 0) -> Evaluation:
         """Run the greedy policy (no exploration, random tie-breaks) for fresh episodes."""

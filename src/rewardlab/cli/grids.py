@@ -79,6 +79,10 @@ def q_table(world: World, q: NDArray[np.float64], title: str = "Q-table") -> Any
     return table
 
 
+ARROWS = {"up": "↑", "right": "→", "down": "↓", "left": "←"}
+"""Arrow of each named move, whatever number an environment gives it."""
+
+
 def q_table_from_mdp(mdp: Any, q: NDArray[np.float64], *, limit: int = 40) -> Any:
     """The Q-table of any MDP as a rich Table (decision states only, at most ``limit`` rows)."""
     from rich.table import Table
@@ -105,14 +109,14 @@ def policy_grid(mdp: Any, policy: Sequence[int | None]) -> str:
     if mdp.shape is None:
         return ""
     rows, cols = mdp.shape
-    arrows = "←→" if mdp.n_actions == 2 else "↑→↓←" if mdp.n_actions == 4 else None
-    if arrows is None:
+    arrows = [ARROWS.get(name) for name in mdp.action_names]
+    if None in arrows:
         return ""
     lines = []
     for r in range(rows):
         cells = []
         for c in range(cols):
             action = policy[r * cols + c]
-            cells.append("■" if action is None else arrows[action])
+            cells.append("■" if action is None else str(arrows[action]))
         lines.append(" ".join(cells))
     return "\n".join(lines)

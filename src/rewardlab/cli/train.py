@@ -165,6 +165,7 @@ def show_result(result: Any) -> None:
     verdict = "optimal" if result.optimal else "not optimal"
     out.print(
         f"[bold]Verdict[/]: {path.verdict()}; the greedy policy is [bold]{verdict}[/] "
-        f"(checked against value iteration, γ = {result.config.gamma:g}); success rate "
+        f"from the start (checked against value iteration, γ = {result.config.gamma:g}) and "
+        f"picks an optimal action in {result.policy_agreement():.0%} of states; success rate "
         f"{evaluation.success_rate:.0%} over 100 greedy episodes."
     )

@@ -48,6 +48,14 @@ def as_mdp(model: Any) -> TabularMDP:
     )
 
 
+TOY_TEXT_ACTIONS = {
+    "FrozenLakeEnv": ("left", "down", "right", "up"),
+    "CliffWalkingEnv": ("up", "right", "down", "left"),
+    "TaxiEnv": ("south", "north", "east", "west", "pickup", "dropoff"),
+}
+"""Gymnasium's own action numbering for its toy-text envs, so we can name and draw them."""
+
+
 def _from_toy_text(env: Any, unwrapped: Any) -> TabularMDP:
     start = getattr(unwrapped, "initial_state_distrib", None)
     shape: tuple[int, int] | None = None
@@ -62,6 +70,7 @@ def _from_toy_text(env: Any, unwrapped: Any) -> TabularMDP:
         unwrapped.P,
         start=None if start is None else np.asarray(start, dtype=np.float64),
         name=name,
+        action_names=TOY_TEXT_ACTIONS.get(type(unwrapped).__name__, ()),
         shape=shape,
         max_steps=max_steps,
     )
