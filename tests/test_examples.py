@@ -58,5 +58,5 @@ def test_activity_3_builds_a_6_by_4_table() -> None:
 
 
 def test_unknown_example_lists_the_ids() -> None:
-    with pytest.raises(ConfigError, match="no example '9.1'; the examples are 8.10, 8.11"):
+    with pytest.raises(ConfigError, match=r"no example '9\.1'; the examples are 8\.10, 8\.11"):
         run_example("9.1")

@@ -46,13 +46,11 @@ def test_same_seed_same_bytes_other_seed_other_bytes(algo: str) -> None:
 def test_training_leaves_global_random_state_alone() -> None:
     import random
 
-    np.random.seed(123)
-    random.seed(123)
-    before = (np.random.random(), random.random())
-    np.random.seed(123)
-    random.seed(123)
+    legacy_numpy = np.random.get_state()[1].copy()  # noqa: NPY002 - the global state is the point
+    stdlib = random.getstate()
     rl.train("chapter", episodes=50, seed=1)
-    assert (np.random.random(), random.random()) == before
+    assert np.array_equal(np.random.get_state()[1], legacy_numpy)  # noqa: NPY002
+    assert random.getstate() == stdlib
 
 
 @pytest.mark.parametrize("schedule", ["constant", "linear", "exponential", "random", "softmax"])
