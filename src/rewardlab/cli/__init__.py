@@ -12,8 +12,11 @@ import typer
 
 from rewardlab.cli import activity as _activity
 from rewardlab.cli import examples as _examples
+from rewardlab.cli import experiment as _experiment
 from rewardlab.cli import lab as _lab
 from rewardlab.cli import maps as _maps
+from rewardlab.cli import path as _path
+from rewardlab.cli import plot as _plot
 from rewardlab.cli import play as _play
 from rewardlab.cli import quiz as _quiz
 from rewardlab.cli import train as _train
@@ -35,6 +38,9 @@ app.command()(_lab.lab)
 app.command()(_play.play)
 app.command()(_quiz.quiz)
 app.command()(_activity.activity)
+app.command()(_path.path)
+app.command()(_plot.plot)
+app.command()(_experiment.experiment)
 
 
 

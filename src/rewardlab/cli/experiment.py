@@ -1,0 +1,70 @@
+"""`experiment [NAME]`: run one of the common-mistakes experiments, or list them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from rewardlab.cli._common import JsonFlag, console, print_json
+
+
+def experiment(
+    name: Annotated[
+        str | None, typer.Argument(metavar="[NAME]", help="Which experiment (omit to list them).")
+    ] = None,
+    seeds: Annotated[
+        int | None, typer.Option("--seeds", help="How many seeds to average over (≥ 2).")
+    ] = None,
+    episodes: Annotated[
+        int | None, typer.Option("--episodes", help="Episodes per run (default: the experiment's).")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Directory to write experiment-NAME.png into.")
+    ] = None,
+    as_json: JsonFlag = False,
+) -> None:
+    """Run an experiment over several seeds: numbers, a figure and a two-line conclusion."""
+    from rewardlab.lessons.experiments import EXPERIMENTS
+    from rewardlab.lessons.experiments import experiment as find
+
+    if name is None:
+        listing = [
+            {"name": e.name, "title": e.title, "section": e.section} for e in EXPERIMENTS.values()
+        ]
+        if as_json:
+            print_json({"experiments": listing})
+            return
+        from rich.table import Table
+
+        table = Table(title="Experiments  (run one: rewardlab experiment NAME)")
+        for column in ("name", "what it shows", "chapter"):
+            table.add_column(column)
+        for entry in listing:
+            table.add_row(entry["name"], entry["title"], entry["section"])
+        console().print(table)
+        return
+    result = find(name).run(seeds=seeds, episodes=episodes)
+    figure_path = None
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        figure_path = out / f"experiment-{result.name}.png"
+        result.figure().savefig(figure_path)
+    if as_json:
+        print_json({**result.to_dict(), "figure": str(figure_path) if figure_path else None})
+        return
+    from rich.table import Table
+
+    screen = console()
+    table = Table(title=f"{result.title}  ({len(result.seeds)} seeds)")
+    table.add_column("setting")
+    measures = list(result.arms[0].per_seed)
+    for measure in measures:
+        table.add_column(measure.replace("_", " "), justify="right")
+    for arm in result.arms:
+        table.add_row(arm.label, *(f"{arm.mean(m):.3g}" for m in measures))
+    screen.print(table)
+    screen.print(result.conclusion, markup=False, soft_wrap=True)
+    if figure_path is not None:
+        screen.print(f"figure: {figure_path}", markup=False)

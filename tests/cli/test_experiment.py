@@ -1,0 +1,40 @@
+"""`rewardlab experiment`: listing, a run with its figure, --json, errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from .conftest import Run
+
+
+def test_lists_the_experiments(run: Run) -> None:
+    code, out, _ = run("experiment", "--json")
+    assert code == 0
+    names = [e["name"] for e in json.loads(out)["experiments"]]
+    assert names[0] == "reward-per-move" and "no-wall-penalty" in names
+
+
+def test_run_prints_numbers_conclusion_and_writes_the_figure(run: Run, tmp_path: Path) -> None:
+    code, out, _ = run("experiment", "no-wall-penalty", "--seeds", "3", "--out", str(tmp_path))
+    assert code == 0
+    assert "wall 0" in out and "wall −5" in out
+    assert "first move a bump in 100% of 3 seeds, goal reached in 0%" in out
+    assert (tmp_path / "experiment-no-wall-penalty.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_json_is_one_object(run: Run) -> None:
+    code, out, _ = run(
+        "experiment", "reward-per-move", "--seeds", "2", "--episodes", "100", "--json"
+    )
+    data = json.loads(out)
+    assert code == 0 and data["seeds"] == [0, 1] and data["figure"] is None
+    assert [arm["label"] for arm in data["arms"]] == ["+1 per move", "−1 per move"]
+    assert len(data["arms"][0]["per_seed"]["reaches_goal"]) == 2
+
+
+def test_errors_are_one_line(run: Run) -> None:
+    code, out, err = run("experiment", "nope")
+    assert (code, out) == (2, "") and err.startswith("error: there is no experiment 'nope'")
+    code, _, err = run("experiment", "shaping", "--seeds", "1")
+    assert code == 2 and "not one lucky run" in err
