@@ -15,6 +15,7 @@ from functools import cached_property
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from rewardlab.envs.actions import Action
 from rewardlab.envs.layout import DANGER, GOAL, SMALL_GOAL, WALL, Layout, parse_layout
@@ -99,87 +100,74 @@ class GridWorld:
 
         return draw_grid(self.layout, robot=self.start_state if state is None else state)
 
-    def _reward_for(self, cell: str) -> float:
-        if cell == GOAL:
-            return self.rewards.goal
-        if cell == SMALL_GOAL:
-            return self.rewards.small_goal
-        if cell == DANGER:
-            return self.rewards.danger
-        return self.rewards.step
-
-    def _potential(self, state: int) -> float:
-        distance = self.layout.goal_distance[state]
-        return 0.0 if distance is None else -self.rewards.closer * distance
-
-    def _shaping_bonus(self, state: int, next_state: int, terminated: bool) -> float:
-        if self.shaping is Shaping.NONE:
-            return 0.0
-        if self.shaping is Shaping.CLOSER:
-            before = self.layout.goal_distance[state]
-            after = self.layout.goal_distance[next_state]
-            closer = before is not None and after is not None and after < before
-            return self.rewards.closer if closer else 0.0
-        # Terminal states have potential 0, which keeps the optimal policy unchanged.
-        potential_after = 0.0 if terminated else self._potential(next_state)
-        return self.shaping_gamma * potential_after - self._potential(state)
-
-    def _outcome(self, state: int, move: Action) -> tuple[int, float, bool, Event]:
-        """Where ``move`` from ``state`` leads: next state, reward, terminated, event."""
-        target = self.layout.neighbour(state, move.delta)
-        if target is None:
-            return state, self.rewards.wall, False, Event.WALL
-        cell = self.layout.cell(target)
-        reward = self._reward_for(cell)
-        if cell in (GOAL, SMALL_GOAL):
-            return target, reward, True, Event.GOAL
-        if cell == DANGER:
-            if self.danger is DangerMode.END:
-                return target, reward, True, Event.DANGER
-            if self.danger is DangerMode.RESTART:
-                return self.layout.start, reward, False, Event.DANGER
-            return target, reward, False, Event.DANGER
-        return target, reward, False, Event.MOVE
-
     @cached_property
     def _mdp(self) -> TabularMDP:
+        # Built with whole-array operations, one move direction at a time, so a
+        # 1,000 × 1,000 grid takes well under a second instead of a Python loop per state.
         layout = self.layout
+        n_rows, n_cols = layout.n_rows, layout.n_cols
         n_states, n_actions = layout.n_states, len(Action)
         n_outcomes = 3 if self.slip > 0 else 1
         shape = (n_states, n_actions, n_outcomes)
-        next_state = np.repeat(np.arange(n_states, dtype=np.int64), n_actions * n_outcomes)
-        next_state = next_state.reshape(shape)
+        cells = np.frombuffer("".join(layout.rows).encode("ascii"), dtype=np.uint8)
+        wall, goal, small_goal, danger = (ord(c) for c in (WALL, GOAL, SMALL_GOAL, DANGER))
+        blocked = cells == wall
+        reaches_goal = (cells == goal) | (cells == small_goal)
+        terminal = reaches_goal | ((cells == danger) & (self.danger is DangerMode.END))
+        acting = ~(blocked | terminal)
+        here = np.arange(n_states, dtype=np.int64)
+        row, col = np.divmod(here, n_cols)
+        reward_of_cell = np.full(n_states, self.rewards.step)
+        reward_of_cell[cells == goal] = self.rewards.goal
+        reward_of_cell[cells == small_goal] = self.rewards.small_goal
+        reward_of_cell[cells == danger] = self.rewards.danger
+        distance = (
+            np.array([np.nan if d is None else d for d in layout.goal_distance])
+            if (self.shaping is not Shaping.NONE)
+            else np.zeros(n_states)
+        )
+        next_state = np.repeat(here, n_actions * n_outcomes).reshape(shape)
         prob = np.zeros(shape)
         prob[:, :, 0] = 1.0
         reward = np.zeros(shape)
         terminated = np.zeros(shape, dtype=bool)
+        terminated[terminal] = True
         event = np.full(shape, Event.STAY, dtype=np.int8)
         slipped = np.zeros(shape, dtype=bool)
-        terminal = np.zeros(n_states, dtype=bool)
-        blocked = np.zeros(n_states, dtype=bool)
-        ends_here = {GOAL, SMALL_GOAL} | ({DANGER} if self.danger is DangerMode.END else set())
-        for state in range(n_states):
-            cell = layout.cell(state)
-            if cell == WALL:
-                blocked[state] = True
-                continue
-            if cell in ends_here:
-                terminal[state] = True
-                terminated[state] = True
-                continue
-            for action in Action:
-                moves = [(action, 1.0 - self.slip, False)]
-                if self.slip > 0:
-                    moves += [(side, self.slip / 2, True) for side in action.perpendicular]
-                for k, (move, p, is_slip) in enumerate(moves):
-                    s2, r, ended, what = self._outcome(state, move)
-                    r += self._shaping_bonus(state, s2, ended)
-                    next_state[state, action, k] = s2
-                    prob[state, action, k] = p
-                    reward[state, action, k] = r
-                    terminated[state, action, k] = ended
-                    event[state, action, k] = what
-                    slipped[state, action, k] = is_slip
+        for action in Action:
+            moves = [(action, 1.0 - self.slip, False)]
+            if self.slip > 0:
+                moves += [(side, self.slip / 2, True) for side in action.perpendicular]
+            for k, (move, p, is_slip) in enumerate(moves):
+                d_row, d_col = move.delta
+                r, c = row + d_row, col + d_col
+                inside = (r >= 0) & (r < n_rows) & (c >= 0) & (c < n_cols)
+                target = np.where(inside, r * n_cols + c, here)
+                moved = inside & ~blocked[target]
+                target = np.where(moved, target, here)
+                ends = moved & terminal[target] & ~blocked[target]
+                is_danger = moved & (cells[target] == danger)
+                s2 = target
+                if self.danger is DangerMode.RESTART:
+                    s2 = np.where(is_danger, layout.start, target)
+                r_move = np.where(moved, reward_of_cell[target], self.rewards.wall)
+                what = np.where(
+                    ~moved,
+                    Event.WALL,
+                    np.where(
+                        reaches_goal[target],
+                        Event.GOAL,
+                        np.where(is_danger, Event.DANGER, Event.MOVE),
+                    ),
+                )
+                r_move = r_move + self._shaping_bonus(distance, here, s2, ends)
+                index = (acting, action, k)
+                next_state[index] = s2[acting]
+                prob[index] = p
+                reward[index] = r_move[acting]
+                terminated[index] = ends[acting]
+                event[index] = what[acting]
+                slipped[index] = is_slip
         start = np.zeros(n_states)
         start[layout.start] = 1.0
         return TabularMDP(
@@ -197,3 +185,23 @@ class GridWorld:
             max_steps=self.max_steps,
             name=self.name,
         )
+
+    def _shaping_bonus(
+        self,
+        distance: NDArray[np.float64],
+        state: NDArray[np.int64],
+        next_state: NDArray[np.int64],
+        terminated: NDArray[np.bool_],
+    ) -> NDArray[np.float64] | float:
+        """The shaping reward of each move; ``distance`` is NaN where no goal can be reached."""
+        if self.shaping is Shaping.NONE:
+            return 0.0
+        before, after = distance[state], distance[next_state]
+        if self.shaping is Shaping.CLOSER:
+            # NaN compares False, so a move from or into a cut-off cell earns nothing.
+            return np.where(after < before, self.rewards.closer, 0.0)
+        potential = np.where(np.isnan(distance), 0.0, -self.rewards.closer * distance)
+        # Terminal states have potential 0, which keeps the optimal policy unchanged.
+        potential_after = np.where(terminated, 0.0, potential[next_state])
+        bonus: NDArray[np.float64] = self.shaping_gamma * potential_after - potential[state]
+        return bonus

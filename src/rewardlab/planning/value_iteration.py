@@ -51,11 +51,11 @@ def value_iteration(
     """
     gamma = check_gamma(gamma)
     mdp = as_mdp(model)
+    backup = _Backup(mdp, gamma)
     v = np.zeros(mdp.n_states)
     terminal = mdp.terminal_mask
     for iteration in range(1, max_iterations + 1):
-        q = q_from_v(mdp, v, gamma)
-        v_new = q.max(axis=1)
+        v_new = backup.best(v)
         v_new[terminal] = 0.0
         delta = float(np.max(np.abs(v_new - v)))
         v = v_new
@@ -70,6 +70,44 @@ def value_iteration(
         "with gamma = 1 every episode must be able to end and wandering must not pay "
         "(lower gamma or make moves cost)"
     )
+
+
+class _Backup:
+    """``max_a Σ_k p_k [r_k + γ·V(s'_k)]`` for every state, over arrays laid out once.
+
+    The outcome arrays are copied action-major (``[k, a, s]``) so every gather and every
+    max runs over long contiguous rows, and the sweep writes into buffers it keeps;
+    the arithmetic per element is exactly :func:`q_from_v`'s.
+    """
+
+    def __init__(self, mdp: TabularMDP, gamma: float) -> None:
+        order = (2, 1, 0)
+        self.gamma = gamma
+        self.next_state = np.ascontiguousarray(mdp.next_state.transpose(order))
+        self.prob = np.ascontiguousarray(mdp.prob.transpose(order))
+        self.reward = np.ascontiguousarray(mdp.reward.transpose(order))
+        self.terminated = np.ascontiguousarray(mdp.terminated.transpose(order))
+        # p · x is exactly x when p is 1, so deterministic worlds skip that product.
+        self.certain = [bool(np.all(p == 1.0)) for p in self.prob]
+        self.term = np.empty(self.next_state.shape[1:])
+        self.q = np.empty(self.next_state.shape[1:])
+
+    def best(self, v: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The new value of every state after one sweep."""
+        term = self.term
+        for k in range(self.next_state.shape[0]):
+            np.take(v, self.next_state[k], out=term)
+            np.copyto(term, 0.0, where=self.terminated[k])
+            term *= self.gamma
+            term += self.reward[k]
+            if not self.certain[k]:
+                term *= self.prob[k]
+            if k == 0:
+                self.q[...] = term
+            else:
+                self.q += term
+        best: NDArray[np.float64] = np.max(self.q, axis=0)
+        return best
 
 
 def policy_evaluation(
