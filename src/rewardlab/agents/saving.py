@@ -212,7 +212,13 @@ def export_run(result: TrainResult, folder: str | Path) -> list[Path]:
         "curves.csv": curves_csv(result),
         "run.json": json.dumps(result.to_dict(), indent=1, allow_nan=False),
     }
-    return [
-        atomic_write(out / name, lambda file, t=text: file.write(t.encode()))
-        for name, text in texts.items()
-    ]
+    return [write_text(out / name, text) for name, text in texts.items()]
+
+
+def write_text(path: Path, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` atomically."""
+
+    def write(file: IO[bytes]) -> None:
+        file.write(text.encode("utf-8"))
+
+    return atomic_write(path, write)

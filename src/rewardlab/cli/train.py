@@ -97,7 +97,7 @@ def train(
     from rewardlab.agents import train as run_training
 
     env = make_env(map_name, env_id, env_kwargs)
-    settings = dict(
+    settings: dict[str, Any] = dict(
         algo=algo,
         episodes=episodes,
         seed=seed,

@@ -1,4 +1,5 @@
-"""Experiments you can run and see: the chapter's common mistakes (8.15), exploration (8.6).
+"""Experiments you can run and see: the chapter's common mistakes (8.15), exploration (8.6),
+and two of Sutton & Barto's classics (the cliff walk, maximization bias).
 
 Each one trains with :func:`rewardlab.train` over several seeds, so its two-line
 conclusion describes many runs, and draws a figure of the learning curves and the key
@@ -25,11 +26,13 @@ from __future__ import annotations
 
 from rewardlab.errors import ConfigError
 from rewardlab.lessons.experiments.base import Arm, Experiment, ExperimentResult, run_arm
+from rewardlab.lessons.experiments.cliff_walk import CLIFF_WALK
 from rewardlab.lessons.experiments.exploration import (
     NO_EXPLORATION,
     TOO_FEW_EPISODES,
     TOO_MUCH_EXPLORATION,
 )
+from rewardlab.lessons.experiments.max_bias import MAX_BIAS
 from rewardlab.lessons.experiments.rewards import NO_WALL_PENALTY, REWARD_PER_MOVE, SHAPING
 
 EXPERIMENTS: dict[str, Experiment] = {
@@ -41,6 +44,8 @@ EXPERIMENTS: dict[str, Experiment] = {
         TOO_MUCH_EXPLORATION,
         TOO_FEW_EPISODES,
         NO_WALL_PENALTY,
+        CLIFF_WALK,
+        MAX_BIAS,
     )
 }
 """Every experiment by name, in the order ``rewardlab experiment`` lists them."""

@@ -1,0 +1,136 @@
+"""Sutton & Barto's cliff walk (Example 6.6): SARSA's safe path against Q-learning's edge.
+
+Both learners explore with ε = 0.1 (α = 0.5, γ = 1). Q-learning learns the values of the
+greedy policy, so it finds the shortest path right along the cliff, but while exploring it
+keeps falling off (−100, back to the start): its online return is poor. SARSA learns the
+values of the ε-greedy policy it follows, falls less, and learns a longer, safer path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from rewardlab.envs.maps import load_map
+from rewardlab.lessons.experiments.base import Experiment, ExperimentResult, run_arm
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from rewardlab.agents.result import TrainResult
+
+SETTINGS: dict[str, Any] = {"alpha": 0.5, "gamma": 1.0, "epsilon": 0.1}
+
+
+def _measure(result: TrainResult) -> dict[str, float]:
+    path = result.path
+    assert path is not None
+    late = result.returns[len(result.returns) // 5 :]
+    return {
+        "online_return": float(np.mean(late)),
+        "path_steps": float(path.steps),
+        "edge_path": float(path.reached_goal and path.steps == 13),
+    }
+
+
+@dataclass(frozen=True)
+class CliffResult(ExperimentResult):
+    """The cliff walk's numbers plus one learned path per learner, for the picture."""
+
+    paths: dict[str, list[int]] | None = None
+
+    def figure(self) -> Figure:
+        """Online return per episode (mean over seeds) and the two learned paths."""
+        from matplotlib.figure import Figure
+
+        from rewardlab.plots import draw_band
+
+        fig = Figure(figsize=(12, 7), layout="constrained")
+        curves, grid = fig.subplots(2, 1, height_ratios=(3, 2))
+        for arm in self.arms:
+            draw_band(curves, arm.returns, label=arm.label, window=10)
+        curves.set_ylim(-110, 0)
+        curves.set_xlabel("episode")
+        curves.set_ylabel("sum of rewards during the episode")
+        curves.set_title(f"Online return, mean ± 1 s.d. over {len(self.seeds)} seeds (ε = 0.1)")
+        curves.grid(alpha=0.3)
+        curves.legend(loc="lower right")
+        rows, cols = 4, 12
+        grid.set_xlim(-0.5, cols - 0.5)
+        grid.set_ylim(rows - 0.5, -0.5)
+        grid.set_aspect("equal")
+        grid.set_xticks([])
+        grid.set_yticks([])
+        for col in range(1, cols - 1):
+            grid.add_patch(_cell(3, col, "#d9534f"))
+            grid.text(col, 3, "cliff" if col == 5 else "", ha="center", va="center", color="white")
+        grid.text(0, 3, "S", ha="center", va="center", fontsize=14, weight="bold")
+        grid.text(cols - 1, 3, "G", ha="center", va="center", fontsize=14, weight="bold")
+        for (label, states), colour, shift in zip(
+            (self.paths or {}).items(), ("C0", "C1"), (-0.12, 0.12), strict=False
+        ):
+            ys = [s // cols + shift for s in states]
+            xs = [s % cols for s in states]
+            grid.plot(
+                xs, ys, "-o", color=colour, lw=2.5, ms=4, label=f"{label}: {len(states) - 1} steps"
+            )
+        grid.legend(loc="upper center", bbox_to_anchor=(0.5, -0.02), ncol=2, frameon=False)
+        grid.set_title("Greedy paths learned by seed 0")
+        fig.suptitle(self.title)
+        return fig
+
+
+def _cell(row: int, col: int, colour: str) -> object:
+    from matplotlib.patches import Rectangle
+
+    return Rectangle((col - 0.5, row - 0.5), 1, 1, color=colour)
+
+
+def _cliff_walk(seeds: list[int], episodes: int) -> CliffResult:
+    world = load_map("cliff")
+    settings = {"episodes": episodes, **SETTINGS}
+    arms = [
+        run_arm(label, world, seeds, _measure, algo=algo, **settings)
+        for label, algo in (("Q-learning", "q_learning"), ("SARSA", "sarsa"))
+    ]
+    q_learning, sarsa = arms
+    from rewardlab.agents.train import train
+
+    paths = {}
+    for label, algo in (("Q-learning", "q_learning"), ("SARSA", "sarsa")):
+        path = train(world, algo=algo, seed=seeds[0], **settings).path
+        assert path is not None
+        paths[label] = path.states
+    conclusion = (
+        "Online return after the first fifth of training: "
+        f"SARSA {sarsa.mean('online_return'):+.1f}, Q-learning "
+        f"{q_learning.mean('online_return'):+.1f} (the book's figure: about −25 vs −50); "
+        f"Q-learning's greedy path is the 13-step edge in "
+        f"{q_learning.mean('edge_path'):.0%} of seeds, SARSA's averages "
+        f"{sarsa.mean('path_steps'):.1f} steps.\n"
+        "Off-policy Q-learning learns the best path but pays for exploring next to the cliff; "
+        "on-policy SARSA learns a path that is safe while it still explores."
+    )
+    return CliffResult(
+        "cliff-walk",
+        "Cliff walk: SARSA vs Q-learning (Sutton & Barto, Example 6.6)",
+        seeds,
+        arms,
+        "online_return",
+        "mean online return (episodes after the first fifth)",
+        conclusion,
+        {"map": "cliff", **settings},
+        paths=paths,
+    )
+
+
+CLIFF_WALK = Experiment(
+    "cliff-walk",
+    "Cliff walk: SARSA vs Q-learning",
+    "Sutton & Barto, Example 6.6 (8.6 exploration has a price)",
+    _cliff_walk,
+    episodes=500,
+    seeds=20,
+)

@@ -1,0 +1,139 @@
+"""Maximization bias (Sutton & Barto, Example 6.7): Q-learning against Double Q-learning.
+
+From A, ``left`` leads to B (reward 0) and the other moves end the episode at once
+(reward 0). From B every action ends the episode with a reward drawn around −0.1, so going
+left is worse on average. Q-learning's target takes the max over B's noisy estimates,
+which is biased upward, so early on it goes left far more often than it should; Double
+Q-learning picks the action with one table and values it with the other, and is not fooled.
+
+The TabularMDP gives every state the same number of actions, so A has ten as B does:
+action 0 is ``left`` and actions 1–9 all go right. An ε-greedy agent that knows the true
+values therefore goes left ε/10 = 1% of the time.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from statistics import NormalDist
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from rewardlab.envs.mdp import TabularMDP
+from rewardlab.lessons.experiments.base import Arm, Experiment, ExperimentResult
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+N_ACTIONS = 10
+N_REWARDS = 10
+"""B's reward distribution N(−0.1, 1) is represented by this many equally likely values."""
+SETTINGS: dict[str, Any] = {"alpha": 0.1, "gamma": 1.0, "epsilon": 0.1}
+EARLY = 50
+"""The conclusion compares the share of left moves over these first episodes."""
+
+
+def bias_mdp() -> TabularMDP:
+    """States 0 = A (start), 1 = B, 2 = the end."""
+    quantiles = np.array([NormalDist().inv_cdf((i + 0.5) / N_REWARDS) for i in range(N_REWARDS)])
+    rewards = -0.1 + quantiles / quantiles.std()
+    shape = (3, N_ACTIONS, N_REWARDS)
+    next_state = np.full(shape, 2, dtype=np.int64)
+    prob = np.zeros(shape)
+    prob[:, :, 0] = 1.0
+    reward = np.zeros(shape)
+    terminated = np.ones(shape, dtype=bool)
+    next_state[0, 0, 0], terminated[0, 0, 0] = 1, False
+    prob[1] = 1.0 / N_REWARDS
+    reward[1] = rewards
+    terminated[2] = True
+    next_state[2] = 2
+    return TabularMDP(
+        next_state=next_state,
+        prob=prob,
+        reward=reward,
+        terminated=terminated,
+        start=np.array([1.0, 0.0, 0.0]),
+        terminal=np.array([False, False, True]),
+        action_names=("left", *(f"right {i}" for i in range(1, N_ACTIONS))),
+        max_steps=10,
+        name="maximization-bias",
+    )
+
+
+@dataclass(frozen=True)
+class BiasResult(ExperimentResult):
+    """Per arm, ``returns`` holds 1 where an episode went left at A, else 0."""
+
+    def figure(self) -> Figure:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(9, 5), layout="constrained")
+        axes = fig.subplots()
+        for arm in self.arms:
+            episodes = np.arange(1, arm.returns.shape[1] + 1)
+            axes.plot(episodes, 100 * arm.returns.mean(axis=0), lw=2, label=arm.label)
+        axes.axhline(
+            100 * SETTINGS["epsilon"] / N_ACTIONS,
+            color="k",
+            ls="--",
+            lw=1,
+            label="optimal with ε-greedy (1%)",
+        )
+        axes.set_xlabel("episode")
+        axes.set_ylabel("% of runs going left from A")
+        axes.set_title(f"Mean over {len(self.seeds)} runs (α 0.1, ε 0.1, γ 1)")
+        axes.set_ylim(0, 100)
+        axes.grid(alpha=0.3)
+        axes.legend()
+        fig.suptitle(self.title)
+        return fig
+
+
+def _run(seeds: list[int], episodes: int) -> BiasResult:
+    from rewardlab.agents.train import train
+
+    mdp = bias_mdp()
+    arms = []
+    for label, algo in (("Q-learning", "q_learning"), ("Double Q-learning", "double_q")):
+        went_left = np.array(
+            [
+                train(mdp, algo=algo, episodes=episodes, seed=seed, **SETTINGS).lengths == 2
+                for seed in seeds
+            ],
+            dtype=np.float64,
+        )
+        early = went_left[:, :EARLY].mean(axis=1)
+        late = went_left[:, -EARLY:].mean(axis=1)
+        arms.append(
+            Arm(label, went_left, {"early_left": early.tolist(), "late_left": late.tolist()})
+        )
+    q_learning, double_q = arms
+    conclusion = (
+        f"Over the first {EARLY} episodes Q-learning goes left {q_learning.mean('early_left'):.0%} "
+        f"of the time, Double Q-learning {double_q.mean('early_left'):.0%} (knowing the true "
+        f"values: 1%); by the last {EARLY} they go left {q_learning.mean('late_left'):.0%} and "
+        f"{double_q.mean('late_left'):.0%}.\n"
+        "Taking the max of noisy estimates overrates the noisy branch; valuing each table's "
+        "choice with the other table removes the bias."
+    )
+    return BiasResult(
+        "max-bias",
+        "Maximization bias: Q-learning vs Double Q-learning (Sutton & Barto, Example 6.7)",
+        seeds,
+        arms,
+        "early_left",
+        f"share of left moves in the first {EARLY} episodes",
+        conclusion,
+        {"episodes": episodes, **SETTINGS},
+    )
+
+
+MAX_BIAS = Experiment(
+    "max-bias",
+    "Maximization bias: Q-learning vs Double Q",
+    "Sutton & Barto, Example 6.7",
+    _run,
+    episodes=300,
+    seeds=500,
+)

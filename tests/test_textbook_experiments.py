@@ -1,0 +1,47 @@
+"""Sutton & Barto's cliff walk and maximization bias, reproduced with rewardlab's learners."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rewardlab.lessons.experiments.cliff_walk import CLIFF_WALK
+from rewardlab.lessons.experiments.max_bias import MAX_BIAS, bias_mdp
+from rewardlab.planning import value_iteration
+
+
+def test_the_bias_mdp_prefers_right_and_pays_minus_point_one_on_the_left() -> None:
+    mdp = bias_mdp()
+    assert float(mdp.expected_reward()[1].mean()) == pytest.approx(-0.1, abs=1e-12)
+    assert float(np.std(mdp.reward[1, 0])) == pytest.approx(1.0, abs=1e-12)
+    plan = value_iteration(mdp, gamma=1.0)
+    assert plan.q[0, 0] == pytest.approx(-0.1, abs=1e-12)  # left: 0, then −0.1 on average
+    assert plan.q[0, 1] == 0.0 and plan.policy[0] != 0
+
+
+@pytest.mark.slow
+def test_sarsa_earns_more_online_and_q_learning_walks_the_edge() -> None:
+    result = CLIFF_WALK.run()
+    q_learning, sarsa = result.arm("Q-learning"), result.arm("SARSA")
+    assert sarsa.mean("online_return") > -35 > -42 > q_learning.mean("online_return")
+    assert q_learning.mean("edge_path") >= 0.9
+    assert sarsa.mean("path_steps") > 13
+    assert result.paths is not None and len(result.paths["Q-learning"]) == 14
+    assert "SARSA" in result.conclusion and len(result.conclusion.splitlines()) == 2
+
+
+@pytest.mark.slow
+def test_double_q_learning_removes_the_maximization_bias() -> None:
+    result = MAX_BIAS.run(seeds=200)
+    q_learning, double_q = result.arm("Q-learning"), result.arm("Double Q-learning")
+    assert q_learning.mean("early_left") > 0.3
+    assert q_learning.mean("early_left") > 2 * double_q.mean("early_left")
+    assert q_learning.mean("late_left") < 0.1 and double_q.mean("late_left") < 0.05
+
+
+def test_experiment_figures_render(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    for experiment in (CLIFF_WALK, MAX_BIAS):
+        result = experiment.run(seeds=2, episodes=30)
+        path = tmp_path / f"{experiment.name}.png"
+        result.figure().savefig(path)
+        assert path.stat().st_size > 10_000
