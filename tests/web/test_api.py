@@ -229,7 +229,7 @@ def test_the_page_and_its_modules_are_served_from_the_package(
     monkeypatch.chdir(tmp_path)
     page = client.get("/")
     assert page.status_code == 200 and 'data-testid="grid"' in page.text
-    assert client.get("/js/main.js").headers["content-type"].startswith("text/javascript")
+    assert client.get("/static/js/main.js").headers["content-type"].startswith("text/javascript")
 
 
 def test_the_openapi_schema_lists_the_refusals(client: TestClient) -> None:

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
+from importlib.resources import files
 from typing import Any
 
 from fastapi import FastAPI
+from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
 
 from rewardlab import __version__
@@ -50,7 +52,15 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     errors.install(app)
     for module in (maps, train, quiz, designs, examples):
         app.include_router(module.router)
-    # The page ships inside the package, so it is found wherever the lab is installed.
-    app.mount("/", StaticFiles(packages=[("rewardlab.web", "static")], html=True), name="static")
+    # The page ships inside the package, so it is found wherever the lab is installed. It is
+    # mounted under /static rather than at /, where it would answer every wrong-method
+    # request to the API as a missing file.
+    page = (files("rewardlab.web") / "static" / "index.html").read_text(encoding="utf-8")
+
+    @app.get("/", response_class=HTMLResponse, include_in_schema=False)
+    def index() -> str:
+        return page
+
+    app.mount("/static", StaticFiles(packages=[("rewardlab.web", "static")]), name="static")
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
     return app

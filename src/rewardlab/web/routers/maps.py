@@ -20,6 +20,12 @@ def list_maps() -> dict[str, Any]:
     return worlds.listing()
 
 
+@router.post("/maps/compile", response_model=MapOut)
+def compile_map(spec: CompileIn) -> dict[str, Any]:
+    """Check designed map text and turn it into the same tables as a built-in map."""
+    return worlds.tables(worlds.compiled(spec))
+
+
 @router.get("/maps/{name}", response_model=MapOut, responses={404: {"description": "No such map"}})
 def get_map(name: str) -> dict[str, Any]:
     """A built-in map's layout, reward table and MDP tables."""
@@ -28,12 +34,6 @@ def get_map(name: str) -> dict[str, Any]:
             404, detail=f"no built-in map named {name!r}; choose one of {', '.join(map_names())}"
         )
     return worlds.tables(worlds.builtin(name))
-
-
-@router.post("/maps/compile", response_model=MapOut)
-def compile_map(spec: CompileIn) -> dict[str, Any]:
-    """Check designed map text and turn it into the same tables as a built-in map."""
-    return worlds.tables(worlds.compiled(spec))
 
 
 @router.post("/solve", response_model=SolveOut)
