@@ -9,10 +9,14 @@ fi
 .venv/bin/python -m pip install --quiet --upgrade pip
 if [ "${1:-}" = "dev" ]; then
   .venv/bin/python -m pip install --quiet -e '.[dev]'
-  if ! command -v chromium >/dev/null 2>&1; then
-    echo "installing Debian's Chromium for the browser tests…" >&2
+  # The browser tests drive Debian's Chromium; the emoji font draws the grid's 🤖 🏁 ⚠️.
+  missing=()
+  command -v chromium >/dev/null 2>&1 || missing+=(chromium)
+  dpkg -s fonts-noto-color-emoji >/dev/null 2>&1 || missing+=(fonts-noto-color-emoji)
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "installing ${missing[*]} for the browser tests…" >&2
     apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
   fi
 else
   .venv/bin/python -m pip install --quiet -e .
