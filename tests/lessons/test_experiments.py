@@ -20,6 +20,8 @@ def test_registry_names_every_mistake_of_the_chapter() -> None:
         "too-much-exploration",
         "too-few-episodes",
         "no-wall-penalty",
+        "cliff-walk",
+        "max-bias",
     ]
     assert all(name == e.name for name, e in EXPERIMENTS.items())
 
