@@ -4,6 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh dev
+REWARDLAB_TEST_POSTGRES_URL="$(bash scripts/postgres.sh)"
+export REWARDLAB_TEST_POSTGRES_URL
 .venv/bin/ruff check src tests benchmarks
 .venv/bin/mypy
 exec .venv/bin/python -m pytest "$@"

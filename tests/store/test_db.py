@@ -2,17 +2,31 @@
 
 from __future__ import annotations
 
+import os
 from datetime import UTC
 from pathlib import Path
 
 import pytest
+from sqlalchemy import MetaData, create_engine
 
 from rewardlab.store import Store, default_database_url
 
+POSTGRES_URL = os.environ.get("REWARDLAB_TEST_POSTGRES_URL")
+"""Set by scripts/test.sh, which starts a local PostgreSQL (scripts/postgres.sh)."""
 
-@pytest.fixture
-def url(tmp_path: Path) -> str:
-    return f"sqlite:///{tmp_path / 'lab.sqlite3'}"
+
+@pytest.fixture(params=["sqlite", "postgresql"])
+def url(request: pytest.FixtureRequest, tmp_path: Path) -> str:
+    if request.param == "sqlite":
+        return f"sqlite:///{tmp_path / 'lab.sqlite3'}"
+    if POSTGRES_URL is None:
+        pytest.skip("REWARDLAB_TEST_POSTGRES_URL is unset: run the suite with scripts/test.sh")
+    engine = create_engine(POSTGRES_URL)
+    tables = MetaData()
+    tables.reflect(engine)
+    tables.drop_all(engine)  # every test starts from an empty database
+    engine.dispose()
+    return POSTGRES_URL
 
 
 def test_an_attempt_survives_reopening_the_database(url: str) -> None:

@@ -82,8 +82,9 @@ class Design:
 
 
 def _aware(moment: datetime) -> datetime:
-    # SQLite hands datetimes back without their zone even when they were stored in UTC.
-    return moment if moment.tzinfo else moment.replace(tzinfo=UTC)
+    # SQLite hands datetimes back without their zone even when they were stored in UTC;
+    # PostgreSQL hands them back in the session's zone. Either way, answer in UTC.
+    return moment.replace(tzinfo=UTC) if moment.tzinfo is None else moment.astimezone(UTC)
 
 
 class Store:
