@@ -233,6 +233,7 @@ def td_kernel(
     """
     n_pairs = n_states * n_actions
     block = len(buf)
+    low = block - DRAWS_PER_STEP
     trace_capacity = len(trace_ints) // TRACE_INTS
     recorded = 0
     behaviour = 2 * n_pairs if algo == DOUBLE_Q else 0
@@ -255,7 +256,7 @@ def td_kernel(
         success = False
         explored_steps = 0
         while steps < max_steps:
-            if at > block - DRAWS_PER_STEP:
+            if at > low:
                 at = top_up(buf, at, rng)
             if action < 0:
                 action, was_explored, at = pick_action(

@@ -11,6 +11,7 @@ import sys
 import typer
 
 from rewardlab.cli import activity as _activity
+from rewardlab.cli import bench as _bench
 from rewardlab.cli import examples as _examples
 from rewardlab.cli import experiment as _experiment
 from rewardlab.cli import lab as _lab
@@ -19,6 +20,7 @@ from rewardlab.cli import path as _path
 from rewardlab.cli import plot as _plot
 from rewardlab.cli import play as _play
 from rewardlab.cli import quiz as _quiz
+from rewardlab.cli import sweep as _sweep
 from rewardlab.cli import train as _train
 from rewardlab.errors import RewardLabError
 
@@ -41,6 +43,8 @@ app.command()(_activity.activity)
 app.command()(_path.path)
 app.command()(_plot.plot)
 app.command()(_experiment.experiment)
+app.command()(_sweep.sweep)
+app.command()(_bench.bench)
 
 
 

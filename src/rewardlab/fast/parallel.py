@@ -1,0 +1,213 @@
+"""Many seeds at once: the same training run for N seeds, spread over the machine's cores.
+
+Each seed is an ordinary :func:`rewardlab.train` run, so seed 7 here gives the same bytes
+as ``train(..., seed=7)`` alone, whatever the number of workers. Workers are processes
+(CPython and numba both keep one core busy per process); on Linux they are forked after
+the numba kernel is loaded, so no worker compiles or loads it again.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import re
+import time
+from collections.abc import Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from rewardlab.agents.result import TrainResult
+from rewardlab.agents.runner import pick_backend
+from rewardlab.errors import ConfigError
+from rewardlab.fast import numba_td_kernel
+
+MAX_SEEDS = 100_000
+
+
+def parse_seed_range(text: str) -> list[int]:
+    """Seeds from CLI text: ``"0-99"``, ``"3"``, or a comma list of both (``"0-4,10,20-22"``).
+
+    Raises:
+        ConfigError: text that is not whole numbers and ranges, a range that runs
+            backwards, a seed repeated, or more than 100,000 seeds.
+    """
+    seeds: list[int] = []
+    for part in str(text).replace(" ", "").split(","):
+        match = re.fullmatch(r"(\d+)(?:-(\d+))?", part)
+        if match is None:
+            raise ConfigError(
+                f"seeds must look like 0-99, 7 or 0-4,10; got {text!r}", field="seeds"
+            )
+        first = int(match.group(1))
+        last = int(match.group(2)) if match.group(2) is not None else first
+        if last < first:
+            raise ConfigError(
+                f"seed range {part!r} runs backwards; write it as {last}-{first}", field="seeds"
+            )
+        if len(seeds) + last - first + 1 > MAX_SEEDS:
+            raise ConfigError(f"at most {MAX_SEEDS} seeds at once, got more", field="seeds")
+        seeds.extend(range(first, last + 1))
+    if len(set(seeds)) != len(seeds):
+        raise ConfigError(f"seeds {text!r} name some seed twice", field="seeds")
+    return seeds
+
+
+@dataclass(frozen=True, eq=False)
+class ManyResult:
+    """One run per seed, in seed order, and what they add up to."""
+
+    results: tuple[TrainResult, ...]
+    seconds: float
+    """Wall-clock time of the whole batch."""
+    workers: int
+    """Processes the seeds were spread over."""
+
+    @property
+    def seeds(self) -> list[int]:
+        return [r.seed for r in self.results]
+
+    @cached_property
+    def returns(self) -> NDArray[np.float64]:
+        """Return of every episode of every seed, shape ``(n_seeds, episodes)``."""
+        return np.stack([r.returns for r in self.results])
+
+    @property
+    def mean_returns(self) -> NDArray[np.float64]:
+        """Mean return over seeds, per episode."""
+        mean: NDArray[np.float64] = self.returns.mean(axis=0)
+        return mean
+
+    @property
+    def std_returns(self) -> NDArray[np.float64]:
+        """Spread (standard deviation over seeds) of the return, per episode."""
+        spread: NDArray[np.float64] = self.returns.std(axis=0)
+        return spread
+
+    @property
+    def steps(self) -> int:
+        return sum(r.steps for r in self.results)
+
+    def summary(self) -> dict[str, Any]:
+        """The batch in JSON-ready numbers: curves' mean and spread, speed, verdicts."""
+        first = self.results[0]
+        success = np.stack([r.successes for r in self.results]).mean(axis=0)
+        optimal = [r.optimal for r in self.results]
+        return {
+            "env": first.env_name,
+            "algo": first.algo,
+            "config": first.config.as_dict(),
+            "seeds": self.seeds,
+            "backends": sorted({r.backend for r in self.results}),
+            "workers": self.workers,
+            "seconds": self.seconds,
+            "steps": self.steps,
+            "steps_per_second": self.steps / self.seconds if self.seconds > 0 else None,
+            "mean_returns": self.mean_returns.tolist(),
+            "std_returns": self.std_returns.tolist(),
+            "success_rate_per_episode": success.tolist(),
+            "final_mean_return": float(self.mean_returns[-1]),
+            "optimal_share": None
+            if None in optimal
+            else sum(bool(o) for o in optimal) / len(optimal),
+        }
+
+    def plot(self, *, window: int = 1) -> Any:
+        """The mean return ± one standard deviation over seeds (a matplotlib Figure)."""
+        from rewardlab.plots import curve_band
+
+        first = self.results[0]
+        return curve_band(
+            {f"{first.algo} ({len(self.results)} seeds)": self.returns}, window=window
+        )
+
+
+def train_many(
+    env: Any = "chapter",
+    *,
+    seeds: Iterable[int] | str = range(10),
+    workers: int | None = None,
+    **train_kwargs: Any,
+) -> ManyResult:
+    """Train the same learner once per seed, in parallel, with :func:`rewardlab.train`.
+
+    Args:
+        env: anything :func:`rewardlab.train` accepts that can be pickled (map names,
+            rewardlab worlds, TabularMDPs and Gymnasium toy-text envs can).
+        seeds: the seeds, or CLI text such as ``"0-99"`` (see :func:`parse_seed_range`).
+        workers: processes to use; default one per core, never more than there are seeds.
+        train_kwargs: the other arguments of :func:`rewardlab.train` (``algo``,
+            ``episodes``, ``alpha``, ``backend``, …).
+
+    Returns:
+        A :class:`ManyResult` with the runs in the order of ``seeds``.
+
+    Raises:
+        ConfigError: no seeds, a bad seed list or worker count, or a bad hyper-parameter
+            (checked once, before any worker starts).
+    """
+    from rewardlab.agents.train import train
+
+    seed_list = parse_seed_range(seeds) if isinstance(seeds, str) else [int(s) for s in seeds]
+    if not seed_list:
+        raise ConfigError("seeds is empty; give at least one seed, e.g. 0-9", field="seeds")
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
+        raise ConfigError(f"workers must be a whole number ≥ 1, got {workers!r}", field="workers")
+    count = min(workers or os.cpu_count() or 1, len(seed_list))
+    started = time.perf_counter()
+    # A one-episode run here checks every argument before any worker starts.
+    probe = train(env, seed=seed_list[0], **{**train_kwargs, "episodes": 1})
+    if count == 1:
+        runs = [train(env, seed=s, **train_kwargs) for s in seed_list]
+        return ManyResult(tuple(runs), time.perf_counter() - started, 1)
+    if probe.mdp is not None:
+        config = replace(probe.config, episodes=train_kwargs.get("episodes", 500))
+        if pick_backend(train_kwargs.get("backend", "auto"), probe.mdp, config) == "numba":
+            # Loaded before the workers fork, so none of them compiles or loads it again.
+            numba_td_kernel()
+    rest = _in_processes(env, seed_list, count, train_kwargs)
+    results = tuple(replace(r, mdp=probe.mdp, world=probe.world) for r in rest)
+    return ManyResult(results, time.perf_counter() - started, count)
+
+
+def _in_processes(
+    env: Any, seeds: Sequence[int], workers: int, train_kwargs: dict[str, Any]
+) -> list[TrainResult]:
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    # A few chunks per worker keep both cores busy when seeds take unequal time.
+    n_chunks = min(len(seeds), workers * 4)
+    chunks = [list(seeds[i::n_chunks]) for i in range(n_chunks)]
+    with ProcessPoolExecutor(
+        max_workers=workers, mp_context=context, initializer=_set_job, initargs=(env, train_kwargs)
+    ) as pool:
+        done = dict(zip(range(n_chunks), pool.map(_train_chunk, chunks), strict=True))
+    by_seed = {r.seed: r for chunk in done.values() for r in chunk}
+    return [by_seed[s] for s in seeds]
+
+
+_job: dict[str, Any] = {}
+
+
+def _set_job(env: Any, train_kwargs: dict[str, Any]) -> None:
+    _job["env"], _job["kwargs"] = env, train_kwargs
+
+
+def _train_chunk(seeds: list[int]) -> list[TrainResult]:
+    from rewardlab.agents.train import train
+
+    results = []
+    for seed in seeds:
+        result = train(_job["env"], seed=seed, **_job["kwargs"])
+        # The model goes back to the parent once, not once per seed.
+        results.append(replace(result, mdp=None, world=None))
+    return results
+
+
+__all__ = ["ManyResult", "parse_seed_range", "train_many"]

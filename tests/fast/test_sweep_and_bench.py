@@ -1,0 +1,97 @@
+"""Sweeps (in processes and on a real local Ray) and the bench's table."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from rewardlab.cli import app
+from rewardlab.errors import ConfigError
+from rewardlab.fast.sweep import parse_grid, sweep
+
+
+def test_a_sweep_has_one_row_per_run_in_order() -> None:
+    result = sweep(
+        "chapter",
+        algos=["q_learning", "sarsa"],
+        grid={"alpha": [0.1, 0.5]},
+        seeds=range(2),
+        episodes=20,
+        workers=2,
+    )
+    keys = [(r["algo"], r["alpha"], r["seed"]) for r in result.rows]
+    assert keys == [(a, x, s) for a in ("q_learning", "sarsa") for x in (0.1, 0.5) for s in (0, 1)]
+    assert result.curves.shape == (8, 20)
+    assert result.to_csv().splitlines()[0].startswith("algo,alpha,seed")
+    assert len(result.groups()) == 4
+
+
+def test_bad_sweeps_are_refused() -> None:
+    with pytest.raises(ConfigError, match="executor"):
+        sweep("chapter", executor="slurm")
+    with pytest.raises(ConfigError, match="sweepable"):
+        sweep("chapter", grid={"episodes": [1]})
+    with pytest.raises(ConfigError, match="NAME=V1"):
+        parse_grid(["alpha"])
+
+
+def test_a_sweep_on_ray_matches_processes() -> None:
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False)
+    try:
+        on_ray = sweep(
+            "chapter", grid={"epsilon": [0.1, 0.3]}, seeds=range(2), episodes=20, executor="ray"
+        )
+    finally:
+        ray.shutdown()
+    local = sweep("chapter", grid={"epsilon": [0.1, 0.3]}, seeds=range(2), episodes=20)
+    assert on_ray.executor == "ray"
+    assert [r["final_return"] for r in on_ray.rows] == [r["final_return"] for r in local.rows]
+    assert np.array_equal(on_ray.curves, local.curves)
+
+
+def test_sweep_command_writes_table_and_plot(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    result = CliRunner().invoke(
+        app,
+        [
+            "sweep",
+            "--grid",
+            "alpha=0.1,0.5",
+            "--seeds",
+            "0-1",
+            "--episodes",
+            "10",
+            "--out",
+            str(tmp_path),
+            "--json",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    assert len(json.loads(result.stdout)["rows"]) == 4
+    assert {p.name for p in tmp_path.iterdir()} == {"sweep.csv", "sweep.json", "sweep.png"}
+
+
+def test_bench_json_has_every_row_with_positive_numbers() -> None:
+    result = CliRunner().invoke(app, ["bench", "--size", "tiny", "--json"])
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.stdout)
+    assert [row["env"].split()[0] for row in report["learning"]] == [
+        "FrozenLake",
+        "CliffWalking",
+        "maze",
+    ]
+    for row in report["learning"]:
+        for key in ("usual", "python", "numba", "python_ratio", "numba_ratio"):
+            assert row[key] > 0
+    assert report["many_seeds"]["speedup"] > 0
+    assert all(row["seconds"] >= 0 and row["sweeps"] > 0 for row in report["value_iteration"])
+    assert report["machine"]["cores"] >= 1
+
+
+def test_bench_table_prints() -> None:
+    result = CliRunner().invoke(app, ["bench", "--size", "tiny"])
+    assert result.exit_code == 0, result.output
+    assert "| FrozenLake 8×8 |" in result.stdout and "value iteration" in result.stdout
