@@ -163,16 +163,19 @@ def train_many(
     started = time.perf_counter()
     # A one-episode run here checks every argument before any worker starts.
     probe = train(env, seed=seed_list[0], **{**train_kwargs, "episodes": 1})
+    # Runs get the model, not the env: converting a Gymnasium P table once per seed
+    # would cost more than training on it.
+    model = env if probe.mdp is None else probe.mdp
     if count == 1:
-        runs = [train(env, seed=s, **train_kwargs) for s in seed_list]
-        return ManyResult(tuple(runs), time.perf_counter() - started, 1)
-    if probe.mdp is not None:
-        config = replace(probe.config, episodes=train_kwargs.get("episodes", 500))
-        if pick_backend(train_kwargs.get("backend", "auto"), probe.mdp, config) == "numba":
-            # Loaded before the workers fork, so none of them compiles or loads it again.
-            numba_td_kernel()
-    rest = _in_processes(env, seed_list, count, train_kwargs)
-    results = tuple(replace(r, mdp=probe.mdp, world=probe.world) for r in rest)
+        runs = [train(model, seed=s, **train_kwargs) for s in seed_list]
+    else:
+        if probe.mdp is not None:
+            config = replace(probe.config, episodes=train_kwargs.get("episodes", 500))
+            if pick_backend(train_kwargs.get("backend", "auto"), probe.mdp, config) == "numba":
+                # Loaded before the workers fork, so none of them loads it again.
+                numba_td_kernel()
+        runs = _in_processes(model, seed_list, count, train_kwargs)
+    results = tuple(replace(r, mdp=probe.mdp, world=probe.world) for r in runs)
     return ManyResult(results, time.perf_counter() - started, count)
 
 
