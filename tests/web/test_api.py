@@ -235,5 +235,53 @@ def test_the_page_and_its_modules_are_served_from_the_package(
 def test_the_openapi_schema_lists_the_refusals(client: TestClient) -> None:
     paths = client.get("/openapi.json").json()["paths"]
     for path in ("/api/train", "/api/solve", "/api/maps/compile", "/api/quiz/grade"):
-        assert {"200", "400", "413", "422"} <= set(paths[path]["post"]["responses"])
-    assert "404" in paths["/api/maps/{name}"]["get"]["responses"]
+        assert {"200", "400", "405", "413", "422"} <= set(paths[path]["post"]["responses"])
+    assert {"404", "405"} <= set(paths["/api/maps/{name}"]["get"]["responses"])
+
+
+@pytest.mark.parametrize(
+    ("method", "path", "allow"),
+    [
+        ("PUT", "/api/designs", "GET, POST"),
+        ("OPTIONS", "/api/designs", "GET, POST"),
+        ("GET", "/api/maps/compile", "POST"),
+        ("OPTIONS", "/api/maps/compile", "POST"),
+        ("DELETE", "/api/designs/1", "GET"),
+    ],
+)
+def test_a_wrong_method_is_405_allowing_every_method_of_the_path(
+    client: TestClient, method: str, path: str, allow: str
+) -> None:
+    response = client.request(method, path)
+    assert response.status_code == 405 and response.headers["allow"] == allow
+    assert allow in response.json()["message"]
+
+
+def test_a_missing_design_or_map_is_404_naming_the_parameter(client: TestClient) -> None:
+    assert client.get("/api/designs/999").json()["field"] == "design_id"
+    assert client.get("/api/maps/atlantis").json()["field"] == "name"
+    response = client.get(f"/api/designs/{2**63}")
+    assert response.status_code == 422 and response.json()["field"] == "design_id"
+
+
+@pytest.mark.parametrize(
+    ("body", "field"),
+    [
+        ({"map": "chapter", "gamma": True}, "gamma"),
+        ({"map": "chapter", "gamma": "0.5"}, "gamma"),
+        ({"map": "chapter", "max_steps": "10"}, "max_steps"),
+        ({"map": "chapter", "max_steps": 10.5}, "max_steps"),
+        ({"map": "chapter", "rewards": {"step": True}}, "step"),
+    ],
+)
+def test_a_field_takes_only_the_json_type_its_schema_names(
+    client: TestClient, body: dict[str, object], field: str
+) -> None:
+    response = client.post("/api/solve", json=body)
+    assert response.status_code == 422 and response.json()["field"] == field
+
+
+def test_a_whole_float_counts_as_an_integer(client: TestClient) -> None:
+    assert client.post("/api/solve", json={"map": "chapter", "max_steps": 10.0}).status_code == 200
+    graded = client.post("/api/quiz/grade", json={"answers": {"q1": 0.0}}).json()
+    assert graded["correct"] == 1

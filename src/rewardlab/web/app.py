@@ -5,7 +5,6 @@ from __future__ import annotations
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from importlib.resources import files
-from typing import Any
 
 from fastapi import FastAPI
 from fastapi.responses import HTMLResponse
@@ -16,14 +15,7 @@ from rewardlab.store import Store
 from rewardlab.web import errors
 from rewardlab.web.limits import BodySizeLimit
 from rewardlab.web.routers import designs, examples, maps, quiz, train
-from rewardlab.web.schemas import ErrorOut
 from rewardlab.web.settings import Settings
-
-_REFUSALS: dict[int | str, dict[str, Any]] = {
-    400: {"model": ErrorOut, "description": "The body is not valid JSON"},
-    413: {"model": ErrorOut, "description": "The body is larger than 64 KiB"},
-    422: {"model": ErrorOut, "description": "A field breaks a rule or limit; `field` names it"},
-}
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -44,7 +36,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         title="rewardlab",
         version=__version__,
         summary="A hands-on reinforcement-learning lab: the robot, its rewards and Q-learning.",
-        responses=_REFUSALS,
+        # Any request may be too large or use the wrong method; each operation declares the
+        # refusals of its own parameters and body (400, 404, 422) where it is defined.
+        responses=errors.refusals(405, 413),
         lifespan=lifespan,
     )
     app.state.store = store

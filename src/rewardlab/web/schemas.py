@@ -9,11 +9,23 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictInt
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema
 
+from rewardlab.lessons.quiz import QUESTIONS
 from rewardlab.store.db import NAME_LENGTH
 from rewardlab.web.limits import MAX_EPISODES, MAX_MAP_TEXT, MAX_TRACE
 
+
+def _whole(value: object) -> object:
+    # JSON Schema counts 1.0 as an integer, so integer fields take it as 1; strict
+    # validation still refuses booleans, strings and 1.5.
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
+
+
+Whole = Annotated[int, BeforeValidator(_whole)]
+"""An integer field of a request body (``5`` or ``5.0``, never ``true`` or ``"5"``)."""
 RewardValue = Annotated[float, Field(allow_inf_nan=False, ge=-1_000.0, le=1_000.0)]
 """One entry of a reward table: finite, and small enough to plot."""
 Probability = Annotated[float, Field(allow_inf_nan=False, ge=0.0, le=1.0)]
@@ -23,7 +35,9 @@ DangerChoice = Literal["continue", "end", "restart"]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # Strict, so that a field takes only the JSON type its schema names: true is not 1 and
+    # "0.5" is not 0.5 (a number field still takes 1 as 1.0).
+    model_config = ConfigDict(extra="forbid", strict=True)
 
 
 class RewardsIn(_Strict):
@@ -46,7 +60,7 @@ class WorldIn(_Strict):
     rewards: RewardsIn | None = None
     danger: DangerChoice | None = None
     slip: Annotated[float, Field(allow_inf_nan=False, ge=0.0, lt=1.0)] | None = None
-    max_steps: Annotated[int, Field(ge=1, le=1_000)] | None = None
+    max_steps: Annotated[Whole, Field(ge=1, le=1_000)] | None = None
 
 
 class CompileIn(_Strict):
@@ -56,7 +70,7 @@ class CompileIn(_Strict):
     rewards: RewardsIn = Field(default_factory=RewardsIn)
     danger: DangerChoice = "continue"
     slip: Annotated[float, Field(allow_inf_nan=False, ge=0.0, lt=1.0)] = 0.0
-    max_steps: Annotated[int, Field(ge=1, le=1_000)] = 100
+    max_steps: Annotated[Whole, Field(ge=1, le=1_000)] = 100
     name: str = Field("design", max_length=NAME_LENGTH)
 
 
@@ -123,15 +137,15 @@ class TrainIn(WorldIn):
     """A training run (chapter 8.8 and the mini project)."""
 
     algo: Algorithm = "q_learning"
-    episodes: Annotated[int, Field(ge=1, le=MAX_EPISODES)] = 500
-    seed: Annotated[int, Field(ge=0, le=2**32 - 1)] = 0
+    episodes: Annotated[Whole, Field(ge=1, le=MAX_EPISODES)] = 500
+    seed: Annotated[Whole, Field(ge=0, le=2**32 - 1)] = 0
     alpha: Annotated[float, Field(allow_inf_nan=False, gt=0.0, le=1.0)] = 0.1
     gamma: Probability = 0.9
     epsilon: Probability = 0.1
     schedule: Schedule = "constant"
     epsilon_min: Probability = 0.01
     temperature: Annotated[float, Field(allow_inf_nan=False, gt=0.0, le=100.0)] = 1.0
-    trace: Annotated[int, Field(ge=0, le=MAX_TRACE)] = 50
+    trace: Annotated[Whole, Field(ge=0, le=MAX_TRACE)] = 50
 
 
 class EvaluationOut(BaseModel):
@@ -173,11 +187,27 @@ class QuizOut(BaseModel):
     marks: dict[str, float]
 
 
+_ANSWERS_SCHEMA = {
+    "type": "object",
+    "properties": {
+        q.id: {
+            "anyOf": [
+                {"type": "integer", "minimum": 0, "maximum": len(q.options) - 1},
+                {"type": "null"},
+            ]
+        }
+        for q in QUESTIONS
+    },
+    "additionalProperties": False,
+}
+"""What the grader accepts, question by question; the grader itself checks ids and ranges."""
+
+
 class GradeIn(_Strict):
-    # Strict, so that true/false never pass as option 1/0.
-    answers: dict[str, StrictInt | None] = Field(
-        ..., max_length=50, description="Question id → chosen option index (null: blank)."
-    )
+    # Strict (as every body is), so that true/false never pass as option 1/0.
+    answers: Annotated[
+        dict[str, Whole | None], WithJsonSchema(_ANSWERS_SCHEMA, mode="validation")
+    ] = Field(..., max_length=50, description="Question id → chosen option index (null: blank).")
     name: str = Field("", max_length=NAME_LENGTH, description="The learner's name (optional).")
 
 

@@ -8,6 +8,7 @@ from typing import Any
 from fastapi import APIRouter, HTTPException
 
 from rewardlab.lessons.examples import example_ids, run_example
+from rewardlab.web.errors import refusals
 from rewardlab.web.schemas import ExampleListOut, ExampleOut
 
 router = APIRouter(prefix="/api/examples", tags=["examples"])
@@ -25,9 +26,7 @@ def list_examples() -> dict[str, Any]:
     return {"examples": [_run(example_id) for example_id in example_ids()]}
 
 
-@router.get(
-    "/{example_id}", response_model=ExampleOut, responses={404: {"description": "No such example"}}
-)
+@router.get("/{example_id}", response_model=ExampleOut, responses=refusals(404))
 def get_example(example_id: str) -> dict[str, Any]:
     """One example, run for real."""
     if example_id not in example_ids():

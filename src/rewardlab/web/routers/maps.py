@@ -5,13 +5,28 @@ from __future__ import annotations
 from typing import Any
 
 from fastapi import APIRouter, HTTPException
+from starlette.convertors import StringConvertor, register_url_convertor
 
 from rewardlab.envs.maps import map_names
 from rewardlab.planning import greedy_rollout, value_iteration
 from rewardlab.web import worlds
+from rewardlab.web.errors import refusals
 from rewardlab.web.schemas import CompileIn, MapListOut, MapOut, SolveIn, SolveOut
 
 router = APIRouter(prefix="/api", tags=["maps"])
+
+
+class _MapName(StringConvertor):
+    """A path segment naming a map: any but ``compile``, which is a resource of its own.
+
+    Without this, ``GET /api/maps/compile`` would look up a map called "compile" (404) and
+    the 405 for other methods there would advertise GET as well as POST.
+    """
+
+    regex = r"(?!compile$)[^/]+"
+
+
+register_url_convertor("map_name", _MapName())
 
 
 @router.get("/maps", response_model=MapListOut)
@@ -20,13 +35,13 @@ def list_maps() -> dict[str, Any]:
     return worlds.listing()
 
 
-@router.post("/maps/compile", response_model=MapOut)
+@router.post("/maps/compile", response_model=MapOut, responses=refusals(400, 422))
 def compile_map(spec: CompileIn) -> dict[str, Any]:
     """Check designed map text and turn it into the same tables as a built-in map."""
     return worlds.tables(worlds.compiled(spec))
 
 
-@router.get("/maps/{name}", response_model=MapOut, responses={404: {"description": "No such map"}})
+@router.get("/maps/{name:map_name}", response_model=MapOut, responses=refusals(404))
 def get_map(name: str) -> dict[str, Any]:
     """A built-in map's layout, reward table and MDP tables."""
     if name not in map_names():
@@ -36,7 +51,7 @@ def get_map(name: str) -> dict[str, Any]:
     return worlds.tables(worlds.builtin(name))
 
 
-@router.post("/solve", response_model=SolveOut)
+@router.post("/solve", response_model=SolveOut, responses=refusals(400, 422))
 def solve(spec: SolveIn) -> dict[str, Any]:
     """Value iteration: exact values, Q-values, the optimal policy and its path."""
     world = worlds.world_from(spec)

@@ -8,6 +8,7 @@ from fastapi import APIRouter
 
 from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG, QUESTIONS, grade
 from rewardlab.web.deps import StoreDep
+from rewardlab.web.errors import refusals
 from rewardlab.web.schemas import AttemptListOut, GradeIn, GradeOut, QuizOut
 
 router = APIRouter(prefix="/api/quiz", tags=["quiz"])
@@ -22,7 +23,7 @@ def questions() -> dict[str, Any]:
     }
 
 
-@router.post("/grade", response_model=GradeOut)
+@router.post("/grade", response_model=GradeOut, responses=refusals(400, 422))
 def grade_attempt(attempt: GradeIn, store: StoreDep) -> dict[str, Any]:
     """Score an attempt (+1 right, −0.5 wrong, 0 blank), store it, and explain each answer."""
     result = grade(attempt.answers)

@@ -10,6 +10,7 @@ from fastapi import APIRouter
 
 from rewardlab.errors import ConfigError
 from rewardlab.web import worlds
+from rewardlab.web.errors import refusals
 from rewardlab.web.limits import MAX_ENV_STEPS
 from rewardlab.web.schemas import TrainIn, TrainOut
 
@@ -29,7 +30,7 @@ def _finite(value: Any) -> Any:
     return value
 
 
-@router.post("/train", response_model=TrainOut)
+@router.post("/train", response_model=TrainOut, responses=refusals(400, 422))
 def train(spec: TrainIn) -> dict[str, Any]:
     """Train a tabular learner and return its curve, Q-table, policy, path and first updates."""
     import rewardlab
