@@ -138,3 +138,29 @@ def test_examples_command_prints_real_output() -> None:
     done = rewardlab("examples", "8.12")
     assert done.returncode == 0
     assert "Updated Q-Value: 1.4500000000000002" in done.stdout
+
+
+def test_train_many_seeds_reports_their_spread(tmp_path: Path) -> None:
+    figure = tmp_path / "band.png"
+    done = rewardlab(
+        "train",
+        "--map",
+        "chapter",
+        "--seeds",
+        "0-5",
+        "--episodes",
+        "300",
+        "--plot",
+        str(figure),
+        "--json",
+    )
+    assert done.returncode == 0, done.stderr
+    payload = json.loads(done.stdout)
+    assert payload["seeds"] == [0, 1, 2, 3, 4, 5]
+    assert len(payload["mean_returns"]) == 300 and payload["optimal_share"] >= 5 / 6
+    assert payload["plot"] == str(figure) and figure.stat().st_size > 10_000
+
+
+def test_plot_without_seeds_is_refused() -> None:
+    done = rewardlab("train", "--plot", "x.png")
+    assert done.returncode == 2 and "--plot draws the mean over --seeds" in done.stderr

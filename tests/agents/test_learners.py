@@ -240,3 +240,22 @@ def test_policy_agreement_counts_states_with_an_optimal_greedy_action() -> None:
     trained = rl.train("line", episodes=300, seed=0, epsilon=0.3)
     assert trained.policy_agreement() == 1.0
     assert untrained.policy_agreement() is not None and untrained.policy_agreement() < 1.0
+
+
+@pytest.mark.parametrize(
+    ("algo", "backend"),
+    [(algo, backend) for algo in TD_ALGOS for backend in ("python", "numba")]
+    + [("monte_carlo", "python")],
+)
+def test_progress_reports_do_not_change_the_run(algo: str, backend: str) -> None:
+    seen: list[tuple[int, int]] = []
+    settings = {"algo": algo, "episodes": 250, "seed": 5, "trace": 40, "backend": backend}
+    watched = rl.train(
+        "slippery", progress=lambda done, total: seen.append((done, total)), **settings
+    )
+    plain = rl.train("slippery", **settings)
+    assert watched.q.tobytes() == plain.q.tobytes()
+    assert watched.returns.tobytes() == plain.returns.tobytes()
+    assert watched.trace == plain.trace
+    assert seen[-1] == (250, 250) and len(seen) >= 50
+    assert [done for done, _ in seen] == sorted({done for done, _ in seen})

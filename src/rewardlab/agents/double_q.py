@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.kernel import DOUBLE_Q
 from rewardlab.agents.result import TrainResult
@@ -16,6 +18,7 @@ def double_q(
     seed: int = 0,
     backend: str = "auto",
     trace: int = 0,
+    progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
     """Double Q-learning (van Hasselt 2010; Sutton & Barto §6.7).
 
@@ -32,6 +35,7 @@ def double_q(
         seed: the same seed gives a bit-identical Q-table.
         backend: ``auto``, ``python`` or ``numba``.
         trace: how many single updates to record with their arithmetic.
+        progress: called as ``progress(episodes_done, episodes)`` while training.
 
     Returns:
         The learned Q-table and the per-episode curves.
@@ -40,5 +44,12 @@ def double_q(
         ConfigError: a bad seed, backend or trace length.
     """
     return run_td(
-        DOUBLE_Q, "double_q", mdp, config or TDConfig(), seed=seed, backend=backend, trace=trace
+        DOUBLE_Q,
+        "double_q",
+        mdp,
+        config or TDConfig(),
+        seed=seed,
+        backend=backend,
+        trace=trace,
+        progress=progress,
     )

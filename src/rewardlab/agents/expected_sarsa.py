@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.kernel import EXPECTED_SARSA
 from rewardlab.agents.result import TrainResult
@@ -16,6 +18,7 @@ def expected_sarsa(
     seed: int = 0,
     backend: str = "auto",
     trace: int = 0,
+    progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
     """Expected SARSA (van Seijen et al. 2009; Sutton & Barto §6.6).
 
@@ -30,6 +33,7 @@ def expected_sarsa(
         seed: the same seed gives a bit-identical Q-table.
         backend: ``auto``, ``python`` or ``numba``.
         trace: how many single updates to record with their arithmetic.
+        progress: called as ``progress(episodes_done, episodes)`` while training.
 
     Returns:
         The learned Q-table and the per-episode curves.
@@ -45,4 +49,5 @@ def expected_sarsa(
         seed=seed,
         backend=backend,
         trace=trace,
+        progress=progress,
     )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -23,7 +24,12 @@ _CODES = {
 
 
 def train_by_stepping(
-    env: Any, algo: str, config: TDConfig, *, seed: int, trace: int = 0
+    env: Any,
+    algo: str,
+    config: TDConfig,
+    *,
+    seed: int,
+    progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
     """Train a TD learner by calling ``env.reset``/``env.step`` (backend ``gym-step``).
 
@@ -107,6 +113,8 @@ def train_by_stepping(
                     behaviour, base, n_actions, epsilon, softmax, tau, buf, cursor, rng
                 )
             action, was_explored = next_action, next_explored
+        if progress is not None and (episode + 1) % max(1, n // 100) == 0:
+            progress(episode + 1, n)
     table_q = np.asarray(q).reshape(n_states, n_actions)
     if code == kernel.DOUBLE_Q:
         table_q = (table_q + np.asarray(q2).reshape(n_states, n_actions)) / 2

@@ -215,7 +215,8 @@ def td_kernel(
     explored: Any,
     trace_ints: Any,
     trace_floats: Any,
-) -> int:
+    first_episode: int,
+) -> tuple[int, int]:
     """Train for ``len(epsilons)`` episodes, updating ``q`` in place.
 
     The update of every algorithm is ``Q(s,a) ← Q(s,a) + α [r + γ·future − Q(s,a)]``;
@@ -229,7 +230,9 @@ def td_kernel(
     tables are addressed by offset rather than by swapping arrays, which numba compiles
     into a much slower loop. Per-episode results go to ``returns``, ``lengths``,
     ``successes`` and ``explored``; the first updates are recorded in
-    ``trace_ints``/``trace_floats``. Returns how many updates were recorded.
+    ``trace_ints``/``trace_floats``. Returns how many updates were recorded and the
+    position ``at`` in the random block, so that a long run can be done in chunks
+    (numbered from ``first_episode``) that add up to exactly the same run.
     """
     n_pairs = n_states * n_actions
     block = len(buf)
@@ -315,7 +318,7 @@ def td_kernel(
                 q[behaviour + index] = q[index] + q[n_pairs + index]
             if recorded < trace_capacity:
                 at_int = recorded * TRACE_INTS
-                trace_ints[at_int] = episode
+                trace_ints[at_int] = first_episode + episode
                 trace_ints[at_int + 1] = steps - 1
                 trace_ints[at_int + 2] = state
                 trace_ints[at_int + 3] = action
@@ -340,4 +343,4 @@ def td_kernel(
         lengths[episode] = steps
         successes[episode] = success
         explored[episode] = explored_steps
-    return recorded
+    return recorded, at

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -15,7 +16,12 @@ from rewardlab.envs.mdp import TabularMDP
 
 
 def monte_carlo(
-    mdp: TabularMDP, config: TDConfig | None = None, *, seed: int = 0, backend: str = "auto"
+    mdp: TabularMDP,
+    config: TDConfig | None = None,
+    *,
+    seed: int = 0,
+    backend: str = "auto",
+    progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
     """First-visit Monte Carlo control (Sutton & Barto §5.4).
 
@@ -28,6 +34,7 @@ def monte_carlo(
         config: hyper-parameters; α is the step toward each return.
         seed: the same seed gives a bit-identical Q-table.
         backend: accepted for symmetry; Monte Carlo always runs in Python.
+        progress: called as ``progress(episodes_done, episodes)`` while training.
 
     Returns:
         The learned Q-table and the per-episode curves (``backend`` is ``python``).
@@ -88,6 +95,8 @@ def monte_carlo(
             q[index] += config.alpha * (g_first - q[index])
         returns[episode] = sum(r for _, r in visited)
         lengths[episode] = len(visited)
+        if progress is not None and (episode + 1) % max(1, n // 100) == 0:
+            progress(episode + 1, n)
     return TrainResult(
         algo="monte_carlo",
         config=config,

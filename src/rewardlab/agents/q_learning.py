@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.kernel import Q_LEARNING
 from rewardlab.agents.result import TrainResult
@@ -16,6 +18,7 @@ def q_learning(
     seed: int = 0,
     backend: str = "auto",
     trace: int = 0,
+    progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
     """Q-learning (Watkins 1989; Sutton & Barto §6.5), the chapter's 8.8.
 
@@ -30,6 +33,7 @@ def q_learning(
         seed: the same seed gives a bit-identical Q-table.
         backend: ``auto``, ``python`` or ``numba``.
         trace: how many single updates to record with their arithmetic.
+        progress: called as ``progress(episodes_done, episodes)`` while training.
 
     Returns:
         The learned Q-table and the per-episode curves.
@@ -38,5 +42,12 @@ def q_learning(
         ConfigError: a bad seed, backend or trace length.
     """
     return run_td(
-        Q_LEARNING, "q_learning", mdp, config or TDConfig(), seed=seed, backend=backend, trace=trace
+        Q_LEARNING,
+        "q_learning",
+        mdp,
+        config or TDConfig(),
+        seed=seed,
+        backend=backend,
+        trace=trace,
+        progress=progress,
     )

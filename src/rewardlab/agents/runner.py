@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -84,7 +85,13 @@ def kernel_inputs(
         "explored": np.zeros(n, dtype=np.int64),
         "trace_ints": np.zeros(trace * kernel.TRACE_INTS, dtype=np.int64),
         "trace_floats": np.zeros(trace * kernel.TRACE_FLOATS),
+        "first_episode": 0,
     }
+
+
+PER_EPISODE = ("epsilons", "returns", "lengths", "successes", "explored")
+"""Kernel inputs with one entry per episode: these are cut into chunks for progress reports."""
+PROGRESS_CHUNKS = 100
 
 
 def run_td(
@@ -96,11 +103,14 @@ def run_td(
     seed: int,
     backend: str = "auto",
     trace: int = 0,
+    progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
     """Train one of the TD learners of :mod:`rewardlab.agents.kernel` on ``mdp``.
 
     ``seconds`` times the training loop only: the numba kernel is compiled (or loaded
-    from numba's cache) before the clock starts.
+    from numba's cache) before the clock starts. With ``progress``, the episodes run in
+    about a hundred chunks and ``progress(done, total)`` is called after each; the
+    kernel hands back its place in the random stream, so the result is the same bytes.
     """
     engine = pick_backend(backend, mdp, config)
     rng = training_rng(seed)
@@ -119,7 +129,7 @@ def run_td(
 
         run = numba_td_kernel()
     started = time.perf_counter()
-    recorded = run(**inputs)
+    recorded = _run_in_chunks(run, inputs, config.episodes, progress)
     seconds = time.perf_counter() - started
     n_states, n_actions = mdp.n_states, mdp.n_actions
     tables = np.asarray(inputs["q"], dtype=np.float64).reshape(-1, n_states, n_actions)
@@ -141,6 +151,36 @@ def run_td(
         env_name=mdp.name,
         trace=_trace_records(mdp, inputs, int(recorded), config),
     )
+
+
+def _run_in_chunks(
+    run: Any, inputs: dict[str, Any], episodes: int, progress: Callable[[int, int], None] | None
+) -> int:
+    """Run the kernel over all episodes, in chunks when someone is watching the progress."""
+    if progress is None:
+        recorded, _ = run(**inputs)
+        return int(recorded)
+    size = max(1, -(-episodes // PROGRESS_CHUNKS))
+    recorded = 0
+    for start in range(0, episodes, size):
+        stop = min(episodes, start + size)
+        chunk = dict(inputs, first_episode=start)
+        for key in PER_EPISODE:
+            chunk[key] = inputs[key][start:stop]
+        # Later chunks record into what is left of the trace buffers.
+        chunk["trace_ints"] = inputs["trace_ints"][recorded * kernel.TRACE_INTS :]
+        chunk["trace_floats"] = inputs["trace_floats"][recorded * kernel.TRACE_FLOATS :]
+        added, inputs["at"] = run(**chunk)
+        # Python lists are sliced by copy (NumPy arrays by view): write the chunk back.
+        for key in (*PER_EPISODE, "trace_ints", "trace_floats"):
+            offset = {
+                "trace_ints": recorded * kernel.TRACE_INTS,
+                "trace_floats": recorded * kernel.TRACE_FLOATS,
+            }.get(key, start)
+            inputs[key][offset : offset + len(chunk[key])] = chunk[key]
+        recorded += int(added)
+        progress(stop, episodes)
+    return recorded
 
 
 def _trace_records(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from rewardlab.agents.config import TDConfig, algorithm_name
@@ -26,6 +27,7 @@ def train(
     q_init: float = 0.0,
     backend: str = "auto",
     trace: int = 0,
+    progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
     """Train a tabular learner and return its Q-table, curves and verdicts.
 
@@ -40,6 +42,8 @@ def train(
         seed: the same seed gives a bit-identical result; no global random state is used.
         backend: ``auto`` (by job size), ``python`` or ``numba``.
         trace: record the first ``trace`` single updates with their arithmetic.
+        progress: called as ``progress(episodes_done, episodes)`` during training (for
+            progress bars); the result is the same with or without it.
 
     Returns:
         A :class:`TrainResult`.
@@ -70,16 +74,18 @@ def train(
     if not has_model(env) and world is None and not _is_mdp(env):
         from rewardlab.agents.gym_loop import train_by_stepping
 
-        return train_by_stepping(env, name, config, seed=seed, trace=trace)
+        return train_by_stepping(env, name, config, seed=seed, progress=progress)
     mdp = as_mdp(env)
     if name == "monte_carlo":
         from rewardlab.agents.monte_carlo import monte_carlo
 
-        result = monte_carlo(mdp, config, seed=seed, backend=backend)
+        result = monte_carlo(mdp, config, seed=seed, backend=backend, progress=progress)
     else:
         from rewardlab.agents import LEARNERS
 
-        result = LEARNERS[name](mdp, config, seed=seed, backend=backend, trace=trace)
+        result = LEARNERS[name](
+            mdp, config, seed=seed, backend=backend, trace=trace, progress=progress
+        )
     if world is None and hasattr(getattr(env, "unwrapped", None), "world"):
         world = env.unwrapped.world
     if world is not None:

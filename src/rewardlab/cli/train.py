@@ -84,6 +84,14 @@ def train(
         int | None, typer.Option("--max-steps", help="Step cap per episode (default: the env's).")
     ] = None,
     seed: SeedOption = 0,
+    seeds: Annotated[
+        str | None,
+        typer.Option("--seeds", help="Train many seeds in parallel, e.g. 0-99 or 0-4,10."),
+    ] = None,
+    plot: Annotated[
+        str | None,
+        typer.Option("--plot", help="With --seeds: write the mean ± band curve (PNG or SVG)."),
+    ] = None,
     backend: Annotated[str, typer.Option("--backend", help="auto, python or numba.")] = "auto",
     save: Annotated[
         str | None, typer.Option("--save", help="Save the run (.npz: Q-table, curves, metadata).")
@@ -97,10 +105,15 @@ def train(
     from rewardlab.agents import train as run_training
 
     env = make_env(map_name, env_id, env_kwargs)
+    if seeds is None and plot is not None:
+        raise ConfigError("--plot draws the mean over --seeds; add --seeds, e.g. 0-9", field="plot")
+    if seeds is not None and (save is not None or export is not None):
+        raise ConfigError(
+            "--save and --export keep one run; drop --seeds or use --seed", field="seeds"
+        )
     settings: dict[str, Any] = dict(
         algo=algo,
         episodes=episodes,
-        seed=seed,
         alpha=alpha,
         gamma=gamma,
         epsilon=epsilon,
@@ -110,11 +123,12 @@ def train(
         max_steps=max_steps,
         backend=backend,
     )
-    if as_json:
-        result = run_training(env, **settings)
-    else:
-        with console().status(f"training {algo} for {episodes} episodes…"):
-            result = run_training(env, **settings)
+    if seeds is not None:
+        train_seeds(env, seeds, settings, plot=plot, as_json=as_json)
+        return
+    settings["seed"] = seed
+    # A progress bar on the terminal; nothing but the JSON object with --json.
+    result = run_training(env, **settings) if as_json else train_with_progress_bar(env, settings)
     saved = None
     if save is not None:
         from rewardlab.agents.saving import save_run
@@ -132,6 +146,81 @@ def train(
         console().print(f"saved the run to {saved}")
     if export:
         console().print(f"wrote q.csv, curves.csv and run.json to {export}")
+
+
+def train_seeds(
+    env: Any, seeds: str, settings: dict[str, Any], *, plot: str | None, as_json: bool
+) -> None:
+    """Train one run per seed across the cores and report their mean and spread."""
+    from rewardlab.fast.parallel import train_many
+
+    if as_json:
+        many = train_many(env, seeds=seeds, **settings)
+    else:
+        with console().status(f"training {settings['algo']} on seeds {seeds} across the cores…"):
+            many = train_many(env, seeds=seeds, **settings)
+    written = None
+    if plot is not None:
+        from pathlib import Path
+
+        written = str(Path(plot))
+        many.plot(window=max(1, settings["episodes"] // 50)).savefig(written)
+    summary = many.summary()
+    if as_json:
+        print_json({**summary, "plot": written})
+        return
+    tail = max(1, settings["episodes"] // 10)
+    late = many.returns[:, -tail:].mean(axis=1)
+    share = summary["optimal_share"]
+    out = console()
+    out.print(
+        f"[bold]{summary['algo'].replace('_', '-')}[/] on [bold]{summary['env']}[/]: "
+        f"{len(summary['seeds'])} seeds × {settings['episodes']} episodes, "
+        f"{summary['steps']:,} steps in {summary['seconds']:.2f} s on {summary['workers']} "
+        f"processes ({', '.join(summary['backends'])} backend)"
+    )
+    out.print(
+        f"mean return of the last {tail} episodes: {late.mean():+.2f} ± {late.std():.2f} "
+        f"(spread over seeds); worst seed {late.min():+.2f}, best {late.max():+.2f}"
+    )
+    if share is not None:
+        out.print(f"greedy policy optimal for {share:.0%} of seeds (checked by value iteration)")
+    if written:
+        out.print(f"wrote the mean ± band curve to {written}")
+
+
+def train_with_progress_bar(env: Any, settings: dict[str, Any]) -> Any:
+    """Train with a rich progress bar (episodes done, elapsed, time left)."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from rewardlab.agents import train as run_training
+
+    out = console()
+    if not out.is_terminal:
+        # Piped output gets the results only, not a bar's control characters.
+        return run_training(env, **settings)
+    columns = (
+        TextColumn("[bold]training {task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("episodes"),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=out, transient=True) as bar:
+        task = bar.add_task(str(settings["algo"]), total=settings["episodes"])
+
+        def advance(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        return run_training(env, progress=advance, **settings)
 
 
 def show_result(result: Any) -> None:

@@ -121,8 +121,9 @@ class ManyResult:
         from rewardlab.plots import curve_band
 
         first = self.results[0]
+        title = f"{first.algo.replace('_', '-')} on {first.env_name}: mean return over seeds"
         return curve_band(
-            {f"{first.algo} ({len(self.results)} seeds)": self.returns}, window=window
+            {first.algo.replace("_", "-"): self.returns}, window=window, title=title
         )
 
 
