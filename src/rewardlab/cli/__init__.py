@@ -17,8 +17,8 @@ from rewardlab.cli import experiment as _experiment
 from rewardlab.cli import lab as _lab
 from rewardlab.cli import maps as _maps
 from rewardlab.cli import path as _path
-from rewardlab.cli import plot as _plot
 from rewardlab.cli import play as _play
+from rewardlab.cli import plot as _plot
 from rewardlab.cli import quiz as _quiz
 from rewardlab.cli import sweep as _sweep
 from rewardlab.cli import train as _train
@@ -47,7 +47,6 @@ app.command()(_sweep.sweep)
 app.command()(_bench.bench)
 
 
-
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``rewardlab`` script."""
     command = typer.main.get_command(app)
@@ -63,7 +62,8 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(130)
     except typer.TyperException as error:
         # Usage errors (an unknown option, a value of the wrong type) as one line, too.
-        message = getattr(error, "format_message", lambda: str(error))()
+        format_message = getattr(error, "format_message", None)
+        message = format_message() if callable(format_message) else str(error)
         sys.stderr.write(f"error: {message}\n")
         sys.exit(2)
     except RewardLabError as error:
