@@ -49,3 +49,80 @@ def reference_values(
         if delta < 1e-12:
             return value
     raise AssertionError("reference value iteration did not converge")
+
+
+def reference_outcomes(
+    text: str,
+    *,
+    slip: float = 0.0,
+    danger_mode: str = "continue",
+    shaping: str = "none",
+    gamma: float = 0.9,
+    goal: float = 10.0,
+    step: float = -1.0,
+    wall: float = -5.0,
+    danger: float = -10.0,
+    small_goal: float = 2.0,
+    closer: float = 1.0,
+) -> dict[tuple[int, int], list[tuple[float, int, float, bool]]]:
+    """Every (state, action)'s outcomes ``(prob, next_state, reward, terminated)``, cell by cell.
+
+    Only cells where the robot can act are listed (not walls, goals, or danger that ends).
+    """
+    grid = [line.replace(" ", "") for line in text.strip().splitlines() if line.strip()]
+    rows, cols = len(grid), len(grid[0])
+    start = next((r, c) for r in range(rows) for c in range(cols) if grid[r][c] == "S")
+    goals = [(r, c) for r in range(rows) for c in range(cols) if grid[r][c] in "Gg"]
+    distance = {cell: 0 for cell in goals}
+    frontier = list(goals)
+    while frontier:
+        nxt = []
+        for r, c in frontier:
+            for dr, dc in MOVES.values():
+                cell = (r + dr, c + dc)
+                if (
+                    0 <= cell[0] < rows
+                    and 0 <= cell[1] < cols
+                    and grid[cell[0]][cell[1]] != "#"
+                    and cell not in distance
+                ):
+                    distance[cell] = distance[(r, c)] + 1
+                    nxt.append(cell)
+        frontier = nxt
+
+    def move(r: int, c: int, action: int) -> tuple[int, float, bool]:
+        dr, dc = MOVES[action]
+        nr, nc = r + dr, c + dc
+        if not (0 <= nr < rows and 0 <= nc < cols) or grid[nr][nc] == "#":
+            landed, pay, ended = (r, c), wall, False
+        elif grid[nr][nc] in "Gg":
+            landed, pay, ended = (nr, nc), goal if grid[nr][nc] == "G" else small_goal, True
+        elif grid[nr][nc] == "X":
+            pay = danger
+            landed, ended = (nr, nc), danger_mode == "end"
+            if danger_mode == "restart":
+                landed = start
+        else:
+            landed, pay, ended = (nr, nc), step, False
+        if shaping == "closer":
+            before, after = distance.get((r, c)), distance.get(landed)
+            if before is not None and after is not None and after < before:
+                pay += closer
+        elif shaping == "potential":
+            phi_before = -closer * distance.get((r, c), 0)
+            phi_after = 0.0 if ended else -closer * distance.get(landed, 0)
+            pay += gamma * phi_after - phi_before
+        return landed[0] * cols + landed[1], pay, ended
+
+    table = {}
+    for r in range(rows):
+        for c in range(cols):
+            cell = grid[r][c]
+            if cell in "#Gg" or (cell == "X" and danger_mode == "end"):
+                continue
+            for action in range(4):
+                moves = [(1.0 - slip, action)]
+                if slip > 0:
+                    moves += [(slip / 2, (action + 1) % 4), (slip / 2, (action + 3) % 4)]
+                table[(r * cols + c, action)] = [(p, *move(r, c, a)) for p, a in moves]
+    return table
