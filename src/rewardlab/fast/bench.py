@@ -177,6 +177,8 @@ def _many_seeds(work: Workload) -> dict[str, Any]:
         "backend": "numba",
     }
     seeds = range(work.many_seeds)
+    # An untimed round first, so neither side pays for first-touch memory or loading.
+    train_many(env, seeds=range(2), workers=1, **settings)
     one = train_many(env, seeds=seeds, workers=1, **settings)
     every = train_many(env, seeds=seeds, **settings)
     return {

@@ -8,6 +8,7 @@ the numba kernel is loaded, so no worker compiles or loads it again.
 
 from __future__ import annotations
 
+import mmap
 import multiprocessing
 import os
 import re
@@ -21,6 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from rewardlab.agents.exploration import epsilon_per_episode
 from rewardlab.agents.result import TrainResult
 from rewardlab.agents.runner import pick_backend
 from rewardlab.errors import ConfigError
@@ -122,9 +124,7 @@ class ManyResult:
 
         first = self.results[0]
         title = f"{first.algo.replace('_', '-')} on {first.env_name}: mean return over seeds"
-        return curve_band(
-            {first.algo.replace("_", "-"): self.returns}, window=window, title=title
-        )
+        return curve_band({first.algo.replace("_", "-"): self.returns}, window=window, title=title)
 
 
 def train_many(
@@ -180,38 +180,87 @@ def train_many(
     return ManyResult(results, time.perf_counter() - started, count)
 
 
+CURVES = {"returns": np.float64, "lengths": np.int64, "successes": np.bool_, "explored": np.int64}
+"""The per-episode arrays a worker writes straight into memory shared with the parent."""
+_NO_EPISODES = np.zeros(0)
+
+
 def _in_processes(
     env: Any, seeds: Sequence[int], workers: int, train_kwargs: dict[str, Any]
 ) -> list[TrainResult]:
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
     # A few chunks per worker keep both cores busy when seeds take unequal time.
-    n_chunks = min(len(seeds), workers * 4)
+    n_chunks = min(len(seeds), workers * 16)
     chunks = [list(seeds[i::n_chunks]) for i in range(n_chunks)]
-    with ProcessPoolExecutor(
-        max_workers=workers, mp_context=context, initializer=_set_job, initargs=(env, train_kwargs)
-    ) as pool:
-        done = dict(zip(range(n_chunks), pool.map(_train_chunk, chunks), strict=True))
-    by_seed = {r.seed: r for chunk in done.values() for r in chunk}
-    return [by_seed[s] for s in seeds]
+    # Forked workers inherit shared pages: they write each run's curves there instead of
+    # pickling them back, which cost the parent more time than the training saved.
+    forked = context.get_start_method() == "fork"
+    episodes = int(train_kwargs.get("episodes", 500))
+    curves = _shared_curves(len(seeds), episodes) if forked else None
+    rows = {seed: row for row, seed in enumerate(seeds)}
+    _set_job(env, train_kwargs, curves, rows)
+    try:
+        with ProcessPoolExecutor(
+            max_workers=workers,
+            mp_context=context,
+            initializer=_set_job,
+            # A forked worker gets these objects themselves (the shared pages included);
+            # a spawned one gets pickled copies, so it sends its curves back instead.
+            initargs=(env, train_kwargs, curves, rows),
+        ) as pool:
+            runs = [r for chunk in pool.map(_train_chunk, chunks) for r in chunk]
+    finally:
+        _job.clear()
+    by_seed = {r.seed: r for r in runs}
+    if curves is None:
+        return [by_seed[s] for s in seeds]
+    # The results keep views of the shared pages (which live as long as the arrays do):
+    # copying 10⁸ bytes out of fresh pages would cost as long as a core's share of training.
+    epsilons = epsilon_per_episode(runs[0].config)
+    finished = []
+    for s in seeds:
+        own: dict[str, Any] = {name: curves[name][rows[s]] for name in CURVES}
+        finished.append(replace(by_seed[s], epsilons=epsilons, **own))
+    return finished
+
+
+def _shared_curves(n_seeds: int, episodes: int) -> dict[str, NDArray[Any]]:
+    """One ``(n_seeds, episodes)`` array per curve, in anonymous memory shared on fork."""
+    arrays: dict[str, NDArray[Any]] = {}
+    for name, dtype in CURVES.items():
+        pages = mmap.mmap(-1, max(1, n_seeds * episodes * np.dtype(dtype).itemsize))
+        arrays[name] = np.frombuffer(pages, dtype=dtype, count=n_seeds * episodes).reshape(
+            n_seeds, episodes
+        )
+    return arrays
 
 
 _job: dict[str, Any] = {}
 
 
-def _set_job(env: Any, train_kwargs: dict[str, Any]) -> None:
-    _job["env"], _job["kwargs"] = env, train_kwargs
+def _set_job(
+    env: Any,
+    train_kwargs: dict[str, Any],
+    curves: dict[str, NDArray[Any]] | None,
+    rows: dict[int, int],
+) -> None:
+    _job.update(env=env, kwargs=train_kwargs, curves=curves, rows=rows)
 
 
 def _train_chunk(seeds: list[int]) -> list[TrainResult]:
     from rewardlab.agents.train import train
 
     results = []
+    curves = _job["curves"]
     for seed in seeds:
         result = train(_job["env"], seed=seed, **_job["kwargs"])
+        if curves is not None:
+            row = _job["rows"][seed]
+            for name in CURVES:
+                curves[name][row] = getattr(result, name)
+            empty: dict[str, Any] = {name: _NO_EPISODES for name in CURVES}
+            result = replace(result, epsilons=_NO_EPISODES, **empty)
         # The model goes back to the parent once, not once per seed.
         results.append(replace(result, mdp=None, world=None))
     return results
-
-
-__all__ = ["ManyResult", "parse_seed_range", "train_many"]
