@@ -86,12 +86,12 @@ BUILTIN_MAPS: dict[str, BuiltinMap] = {
         BuiltinMap(
             "two-goals",
             """
-            . g . . . . .
-            S . . . . . G
+            . . . . . . .
+            g . S . . . G
             . . . . . . .
             """,
-            "A small goal (⭐ +2) close by and the real goal (🏁 +10) further away: a robot "
-            "that never explores settles for the small one.",
+            "A small goal (⭐ +2) two moves away and the real goal (🏁 +10) four moves the "
+            "other way: a robot that never explores settles for the small one.",
         ),
         BuiltinMap(
             "maze",
