@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from rewardlab.envs.layout import GOAL
 from rewardlab.envs.gridworld import GridWorld
+from rewardlab.envs.layout import GOAL
 from rewardlab.envs.maps import load_map
 from rewardlab.lessons.experiments.base import (
     Experiment,
