@@ -95,7 +95,12 @@ def test_cliff_walking_q_learning_walks_the_edge() -> None:
     assert result.path.states[:2] == [36, 24]  # up off the start, then along row 2
 
 
-def test_model_free_loop_equals_the_kernel_on_a_deterministic_env() -> None:
+@pytest.mark.parametrize("algo", TD_ALGOS)
+@pytest.mark.parametrize("max_steps", [None, 5])
+@pytest.mark.parametrize("schedule", ["constant", "softmax"])
+def test_model_free_loop_equals_the_kernel_on_a_deterministic_env(
+    algo: str, max_steps: int | None, schedule: str
+) -> None:
     class Opaque(gym.Wrapper):  # type: ignore[type-arg]
         """Hides the model so train() must use env.step."""
 
@@ -103,11 +108,19 @@ def test_model_free_loop_equals_the_kernel_on_a_deterministic_env() -> None:
         def unwrapped(self):  # type: ignore[no-untyped-def]
             return self
 
-    stepped = rl.train(Opaque(gym.make("rewardlab/GridWorld-v0")), episodes=200, seed=4)
-    kernel = rl.train("chapter", episodes=200, seed=4)
+    settings = {
+        "algo": algo,
+        "episodes": 200,
+        "seed": 4,
+        "max_steps": max_steps,
+        "schedule": schedule,
+    }
+    stepped = rl.train(Opaque(gym.make("rewardlab/GridWorld-v0")), **settings)
+    kernel = rl.train("chapter", **settings)
     assert stepped.backend == "gym-step" and kernel.backend == "python"
     assert stepped.q.tobytes() == kernel.q.tobytes()
     assert stepped.returns.tolist() == kernel.returns.tolist()
+    assert stepped.explored.tolist() == kernel.explored.tolist()
 
 
 def test_a_greedy_policy_that_loops_is_reported() -> None:
@@ -259,3 +272,79 @@ def test_progress_reports_do_not_change_the_run(algo: str, backend: str) -> None
     assert watched.trace == plain.trace
     assert seen[-1] == (250, 250) and len(seen) >= 50
     assert [done for done, _ in seen] == sorted({done for done, _ in seen})
+
+
+def _resave(path, tmp_path, **changes):  # type: ignore[no-untyped-def]
+    """A copy of the run file at ``path`` with some entries replaced."""
+    import json
+
+    with np.load(path, allow_pickle=False) as archive:
+        entries = {key: archive[key] for key in archive.files}
+    meta = json.loads(str(entries["meta"]))
+    for key, value in changes.items():
+        if key == "meta":
+            meta = value(meta)
+        else:
+            entries[key] = value
+    entries["meta"] = np.array(json.dumps(meta))
+    damaged = tmp_path / "damaged.npz"
+    np.savez(damaged, **entries)
+    return damaged
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"meta": lambda m: [1, 2]}, "is not a rewardlab run file"),
+        ({"meta": lambda m: {**m, "version": 99}}, "is a version 99 run file"),
+        ({"meta": lambda m: {k: v for k, v in m.items() if k != "seed"}}, "'seed' is missing"),
+        ({"meta": lambda m: {**m, "config": {**m["config"], "colour": 1}}}, "is damaged"),
+        ({"meta": lambda m: {**m, "config": {**m["config"], "alpha": 7}}}, "alpha must be in"),
+        ({"q": np.zeros((3, 4))}, r"its Q-table has shape \(3, 4\) but its world has 25 states"),
+        ({"returns": np.zeros(3)}, "its curves are not one per episode"),
+    ],
+)
+def test_a_damaged_run_file_is_refused_by_name(tmp_path, changes, message) -> None:  # type: ignore[no-untyped-def]
+    saved = rl.save_run(rl.train("chapter", episodes=20, seed=0), tmp_path / "run")
+    with pytest.raises(rl.RunFileError, match=message):
+        rl.load_run(_resave(saved, tmp_path, **changes))
+
+
+def test_a_gymnasium_run_keeps_its_model(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    result = rl.train(gym.make("CliffWalking-v1"), episodes=200, seed=1, alpha=0.5, gamma=1.0)
+    loaded = rl.load_run(rl.save_run(result, tmp_path / "cliff"))
+    assert loaded.mdp is not None and loaded.world is None
+    assert loaded.mdp.action_names == ("up", "right", "down", "left")
+    assert loaded.path is not None and result.path is not None
+    assert loaded.path.states == result.path.states
+    assert loaded.optimal == result.optimal
+    assert loaded.evaluate(20).success_rate == result.evaluate(20).success_rate
+
+
+def test_saved_files_are_readable_and_a_failed_save_keeps_the_old_one(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import os
+    import stat
+
+    from rewardlab.agents.saving import atomic_write
+
+    target = rl.save_run(rl.train("line", episodes=5, seed=0), tmp_path / "run.npz")
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(target.stat().st_mode) == 0o666 & ~mask
+    before = target.read_bytes()
+
+    def fail_half_way(file) -> None:  # type: ignore[no-untyped-def]
+        file.write(b"half a file")
+        raise RuntimeError("disk unplugged")
+
+    with pytest.raises(RuntimeError, match="disk unplugged"):
+        atomic_write(target, fail_half_way)
+    assert target.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.npz"]
+
+
+def test_saving_where_no_folder_can_be_made_names_the_path(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    with pytest.raises(rl.RunFileError, match=r"cannot write '.*a-file/run.npz'"):
+        rl.save_run(rl.train("line", episodes=5, seed=0), blocker / "run.npz")

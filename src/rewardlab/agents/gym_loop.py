@@ -72,10 +72,13 @@ def train_by_stepping(
         state, _ = env.reset(seed=int(env_seeds[0]) + episode)
         epsilon = float(epsilons[episode])
         behaviour = q_sum if code == kernel.DOUBLE_Q else q
-        action, was_explored = kernel.choose(
-            behaviour, state * n_actions, n_actions, epsilon, softmax, tau, buf, cursor, rng
-        )
+        action, was_explored = -1, 0
         for _ in range(cap):
+            # As in the kernel, an action is chosen only when a step will take it.
+            if action < 0:
+                action, was_explored = kernel.choose(
+                    behaviour, state * n_actions, n_actions, epsilon, softmax, tau, buf, cursor, rng
+                )
             explored[episode] += was_explored
             following, r, ended, truncated, info = env.step(action)
             returns[episode] += r
@@ -108,10 +111,6 @@ def train_by_stepping(
             if truncated:
                 break
             state = following
-            if next_action < 0:
-                next_action, next_explored = kernel.choose(
-                    behaviour, base, n_actions, epsilon, softmax, tau, buf, cursor, rng
-                )
             action, was_explored = next_action, next_explored
         if progress is not None and (episode + 1) % max(1, n // 100) == 0:
             progress(episode + 1, n)

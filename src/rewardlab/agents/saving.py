@@ -24,21 +24,40 @@ import numpy as np
 
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.result import TrainResult
-from rewardlab.errors import RunFileError
+from rewardlab.envs.mdp import TabularMDP
+from rewardlab.errors import RewardLabError, RunFileError
 
 FORMAT = "rewardlab-run"
 VERSION = 1
 ARRAYS = ("q", "returns", "lengths", "epsilons", "successes", "explored")
+MODEL_ARRAYS = ("next_state", "prob", "reward", "terminated", "start", "terminal")
+"""A run without a rewardlab world (a Gymnasium env's model) keeps these, prefixed ``mdp_``."""
+META_FIELDS = {"algo": str, "seed": int, "backend": str, "seconds": float, "config": dict}
 
 
 def atomic_write(path: str | Path, write: Callable[[IO[bytes]], None]) -> Path:
-    """Write ``path`` through ``write(file)`` into a temp file, fsync, then rename over it."""
+    """Write ``path`` through ``write(file)`` into a temp file, fsync, then rename over it.
+
+    A crash or an error part-way leaves the old file (or none) in place, never half a
+    file. The new file gets the usual permissions (``0o666`` less the umask).
+
+    Raises:
+        RunFileError: the folder cannot be made or written to (naming ``path``).
+    """
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    handle, temp_name = tempfile.mkstemp(
-        dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
-    )
     try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        handle, temp_name = tempfile.mkstemp(
+            dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
+        )
+    except OSError as error:
+        raise RunFileError(
+            f"cannot write {str(target)!r}: {error.strerror or error}; "
+            "give a path in a folder you can write to"
+        ) from None
+    try:
+        # mkstemp makes owner-only files; a saved run should be as readable as any file.
+        os.fchmod(handle, 0o666 & ~_umask())
         with os.fdopen(handle, "wb") as file:
             write(file)
             file.flush()
@@ -48,6 +67,12 @@ def atomic_write(path: str | Path, write: Callable[[IO[bytes]], None]) -> Path:
         Path(temp_name).unlink(missing_ok=True)
         raise
     return target
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 def _world_description(world: Any) -> dict[str, Any] | None:
@@ -118,6 +143,17 @@ def save_run(result: TrainResult, path: str | Path) -> Path:
         "trace": result.trace,
     }
     arrays = {name: np.asarray(getattr(result, name)) for name in ARRAYS}
+    mdp = result.mdp
+    if result.world is None and mdp is not None:
+        for name in MODEL_ARRAYS:
+            value = getattr(mdp, name)
+            arrays[f"mdp_{name}"] = np.asarray(mdp.terminal_mask if value is None else value)
+        meta["mdp"] = {
+            "name": mdp.name,
+            "action_names": list(mdp.action_names),
+            "shape": list(mdp.shape) if mdp.shape else None,
+            "max_steps": mdp.max_steps,
+        }
     arrays["meta"] = np.array(json.dumps(meta))
 
     def write(file: IO[bytes]) -> None:
@@ -133,43 +169,92 @@ def load_run(path: str | Path) -> TrainResult:
         RunFileError: the file is missing, not a rewardlab run, or damaged.
     """
     source = Path(path)
+    name = repr(str(source))
     if not source.exists():
-        raise RunFileError(f"no run file at {str(source)!r}; save one with --save PATH")
+        raise RunFileError(f"no run file at {name}; save one with --save PATH")
     try:
         with np.load(source, allow_pickle=False) as archive:
-            missing = [name for name in (*ARRAYS, "meta") if name not in archive.files]
+            missing = [key for key in (*ARRAYS, "meta") if key not in archive.files]
             if missing:
                 raise RunFileError(
-                    f"{str(source)!r} is not a rewardlab run file (missing {', '.join(missing)})"
+                    f"{name} is not a rewardlab run file (missing {', '.join(missing)})"
                 )
-            arrays = {name: archive[name] for name in ARRAYS}
+            arrays = {key: archive[key] for key in archive.files if key != "meta"}
             meta = json.loads(str(archive["meta"]))
     except RunFileError:
         raise
     except (ValueError, OSError, zipfile.BadZipFile, json.JSONDecodeError) as error:
         raise RunFileError(
-            f"cannot read run file {str(source)!r}: {error} (only rewardlab .npz runs load; "
+            f"cannot read run file {name}: {error} (only rewardlab .npz runs load; "
             "pickled data is refused)"
         ) from None
-    if meta.get("format") != FORMAT:
-        raise RunFileError(f"{str(source)!r} is not a rewardlab run file")
-    world = _rebuild_world(meta.get("world"))
+    _check_meta(meta, name)
+    try:
+        config = TDConfig(**meta["config"])
+        world = _rebuild_world(meta.get("world"))
+        mdp = world.mdp() if world is not None else _rebuild_mdp(meta.get("mdp"), arrays)
+    except (RewardLabError, TypeError, ValueError, KeyError) as error:
+        raise RunFileError(f"run file {name} is damaged: {error}") from None
+    q = arrays["q"].astype(np.float64)
+    if mdp is not None and q.shape != (mdp.n_states, mdp.n_actions):
+        raise RunFileError(
+            f"run file {name} is damaged: its Q-table has shape {q.shape} but its world has "
+            f"{mdp.n_states} states and {mdp.n_actions} actions"
+        )
+    curves = {key: arrays[key] for key in ARRAYS if key != "q"}
+    if any(curve.shape != (config.episodes,) for curve in curves.values()):
+        raise RunFileError(f"run file {name} is damaged: its curves are not one per episode")
     return TrainResult(
         algo=meta["algo"],
-        config=TDConfig(**meta["config"]),
+        config=config,
         seed=int(meta["seed"]),
         backend=meta["backend"],
         seconds=float(meta["seconds"]),
-        q=arrays["q"].astype(np.float64),
-        returns=arrays["returns"].astype(np.float64),
-        lengths=arrays["lengths"].astype(np.int64),
-        epsilons=arrays["epsilons"].astype(np.float64),
-        successes=arrays["successes"].astype(np.bool_),
-        explored=arrays["explored"].astype(np.int64),
-        mdp=world.mdp() if world is not None else None,
-        env_name=meta.get("env_name", ""),
-        trace=meta.get("trace", []),
+        q=q,
+        returns=curves["returns"].astype(np.float64),
+        lengths=curves["lengths"].astype(np.int64),
+        epsilons=curves["epsilons"].astype(np.float64),
+        successes=curves["successes"].astype(np.bool_),
+        explored=curves["explored"].astype(np.int64),
+        mdp=mdp,
+        env_name=str(meta.get("env_name", "")),
+        trace=list(meta.get("trace", [])),
         world=world,
+    )
+
+
+def _check_meta(meta: Any, name: str) -> None:
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        raise RunFileError(f"{name} is not a rewardlab run file")
+    if meta.get("version") != VERSION:
+        raise RunFileError(
+            f"{name} is a version {meta.get('version')!r} run file; this rewardlab reads "
+            f"version {VERSION}"
+        )
+    for key, kind in META_FIELDS.items():
+        value = meta.get(key)
+        if not isinstance(value, kind) and not (kind is float and isinstance(value, int)):
+            raise RunFileError(
+                f"run file {name} is damaged: {key!r} is missing or not a {kind.__name__}"
+            )
+
+
+def _rebuild_mdp(description: Any, arrays: dict[str, Any]) -> TabularMDP | None:
+    if description is None:
+        return None
+    model = {key: arrays[f"mdp_{key}"] for key in MODEL_ARRAYS}
+    shape = description.get("shape")
+    return TabularMDP(
+        next_state=model["next_state"].astype(np.int64),
+        prob=model["prob"].astype(np.float64),
+        reward=model["reward"].astype(np.float64),
+        terminated=model["terminated"].astype(np.bool_),
+        start=model["start"].astype(np.float64),
+        terminal=model["terminal"].astype(np.bool_),
+        shape=tuple(shape) if shape else None,
+        action_names=tuple(description.get("action_names", ())),
+        max_steps=description.get("max_steps"),
+        name=str(description.get("name", "")),
     )
 
 

@@ -28,7 +28,7 @@ def path(
     mdp = world.mdp()
     learned = train(world, episodes=episodes, gamma=gamma, seed=seed)
     walk = learned.path
-    best = greedy_rollout(mdp, value_iteration(world, gamma=gamma).q)
+    best = greedy_rollout(mdp, value_iteration(world, gamma=gamma).q, exact=True)
     # With ε = 1 every move is random whatever Q holds: training episodes are random walks.
     chance = train(world, episodes=RANDOM_WALKS, epsilon=1.0, gamma=gamma, seed=seed)
     random_walk = {

@@ -12,9 +12,13 @@ from rewardlab.envs.mdp import Event, TabularMDP
 from rewardlab.planning.result import optimal_action_mask
 
 
+def _steps(n: int) -> str:
+    return f"{n} step" if n == 1 else f"{n} steps"
+
+
 @dataclass(frozen=True)
 class Rollout:
-    """One greedy walk along the most likely outcome of each move."""
+    """One greedy walk: each move's intended outcome (else its most likely one)."""
 
     states: list[int]
     """Visited states, starting with the start state."""
@@ -25,6 +29,10 @@ class Rollout:
     reached_goal: bool = False
     loop: bool = False
     """The walk came back to a state it had already left: a deterministic greedy policy loops."""
+    stochastic: bool = False
+    """Moves can end elsewhere (slips): the walk shows intentions, not a sure outcome."""
+    exact: bool = False
+    """The policy is a planner's optimum, not something learned."""
 
     @property
     def steps(self) -> int:
@@ -37,15 +45,30 @@ class Rollout:
     def verdict(self) -> str:
         """One sentence: where the walk ended and why."""
         if self.reached_goal:
-            return f"reached the goal in {self.steps} steps (total reward {self.total_reward:+g})"
-        if self.terminated:
-            return f"the episode ended after {self.steps} steps without reaching the goal"
-        if self.loop:
+            text = f"reached the goal in {_steps(self.steps)} (total reward {self.total_reward:+g})"
+        elif self.terminated:
+            text = f"the episode ended after {_steps(self.steps)} without reaching the goal"
+        elif self.loop and self.stochastic:
             return (
-                f"the greedy policy loops after {self.steps} steps (back at state "
-                f"{self.states[-1]}) and never reaches the goal: train longer or explore more"
+                f"moving only as intended the walk comes back to state {self.states[-1]} after "
+                f"{_steps(self.steps)}: on a slippery map the best policy can count on slipping, "
+                "so judge it by its success rate"
             )
-        return f"stopped at the step cap ({self.steps} steps) without reaching the goal"
+        elif self.loop:
+            why = (
+                "with these rewards not finishing pays best"
+                if self.exact
+                else "train longer or explore more"
+            )
+            text = (
+                f"the greedy policy loops after {_steps(self.steps)} (back at state "
+                f"{self.states[-1]}) and never reaches the goal: {why}"
+            )
+        else:
+            text = f"stopped at the step cap ({_steps(self.steps)}) without reaching the goal"
+        if self.stochastic:
+            text += " when every move goes where it is meant to (moves may slip)"
+        return text
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -57,6 +80,7 @@ class Rollout:
             "total_reward": self.total_reward,
             "reached_goal": self.reached_goal,
             "loop": self.loop,
+            "stochastic": self.stochastic,
             "verdict": self.verdict(),
         }
 
@@ -67,10 +91,13 @@ def greedy_rollout(
     *,
     max_steps: int | None = None,
     rng: np.random.Generator | None = None,
+    exact: bool = False,
 ) -> Rollout:
-    """Follow the greedy action of ``q`` from the start along each move's likeliest outcome.
+    """Follow the greedy action of ``q`` from the start, each move going where it is meant to.
 
-    Ties among equally good actions are broken with ``rng`` (the first one without it).
+    On slippery worlds that is the outcome that did not slip; for models without slip
+    labels (Gymnasium's), the likeliest outcome. Ties among equally good actions are
+    broken with ``rng`` (the first one without it); ``exact`` says ``q`` is a planner's.
     The walk stops at a terminal step, at ``max_steps`` (default: the MDP's time limit,
     or ``4 × n_states``), or as soon as it returns to an earlier state, which for a
     deterministic policy means it would loop forever.
@@ -90,7 +117,10 @@ def greedy_rollout(
             candidates = np.flatnonzero(best[state])
             chosen[state] = int(candidates[0] if rng is None else rng.choice(candidates))
         action = chosen[state]
-        k = int(np.argmax(mdp.prob[state, action]))
+        if mdp.slipped is not None:
+            k = int(np.argmax(~mdp.slipped[state, action] & (mdp.prob[state, action] > 0)))
+        else:
+            k = int(np.argmax(mdp.prob[state, action]))
         next_state = int(mdp.next_state[state, action, k])
         event = Event(int(mdp.event[state, action, k])) if mdp.event is not None else None
         actions.append(action)
@@ -110,4 +140,7 @@ def greedy_rollout(
             break
         seen.add(next_state)
         state = next_state
-    return Rollout(states, actions, rewards, events, terminated, reached_goal, loop)
+    stochastic = bool(np.any(mdp.prob.max(axis=2) < 1.0))
+    return Rollout(
+        states, actions, rewards, events, terminated, reached_goal, loop, stochastic, exact
+    )

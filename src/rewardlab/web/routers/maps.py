@@ -56,4 +56,4 @@ def solve(spec: SolveIn) -> dict[str, Any]:
     """Value iteration: exact values, Q-values, the optimal policy and its path."""
     world = worlds.world_from(spec)
     plan = value_iteration(world, gamma=spec.gamma)
-    return {**plan.to_dict(), "path": greedy_rollout(plan.mdp, plan.q).to_dict()}
+    return {**plan.to_dict(), "path": greedy_rollout(plan.mdp, plan.q, exact=True).to_dict()}
