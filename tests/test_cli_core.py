@@ -83,7 +83,7 @@ def test_train_on_a_gymnasium_env_with_kwargs() -> None:
     ("args", "message"),
     [
         (["solve", "--map", "nowhere"], "error: no built-in map or file named 'nowhere'"),
-        (["solve", "--gamma", "1.5"], "error: gamma must be a number in [0, 1], got 1.5"),
+        (["solve", "--gamma", "1.5"], "error: gamma must be in [0, 1], got 1.5"),
         (["solve", "--map", "/no/such/dir/m.txt"], "error: no built-in map or file named"),
         (["train", "--alpha", "0"], "error: alpha must be in (0, 1], got 0.0"),
         (["train", "--epsilon", "-1"], "error: epsilon must be in [0, 1], got -1.0"),

@@ -36,6 +36,7 @@ def test_all_lists_the_design_names_and_each_resolves() -> None:
         "plots",
         "web",
         "store",
+        "checks",
     }
     assert public - modules - {"register_envs"} <= set(rewardlab.__all__)
 

@@ -82,8 +82,18 @@ def test_potential_shaping_keeps_the_optimal_policy() -> None:
 
 
 def test_bad_settings_name_the_field() -> None:
-    with pytest.raises(rl.ConfigError, match=r"slip must be in \[0, 1\), got 1.5"):
+    with pytest.raises(rl.ConfigError, match=r"slip must be in \[0, 1\], got 1.5"):
         rl.load_map("chapter", slip=1.5)
+    with pytest.raises(rl.ConfigError, match="slip must be below 1"):
+        rl.load_map("chapter", slip=1)
+    with pytest.raises(rl.ConfigError, match=r"slip must be a finite number, got '0\.5'"):
+        rl.load_map("chapter", slip="0.5")
+    with pytest.raises(rl.ConfigError, match="slip does not apply to the line map; its settings"):
+        rl.load_map("line", slip=0.1)
+    with pytest.raises(rl.ConfigError, match="n_states must be a whole number from 2 to 10000"):
+        rl.LineWorld(n_states=5.5)  # type: ignore[arg-type]
+    with pytest.raises(rl.ConfigError, match="goal must be a whole number from 0 to 4, got '4'"):
+        rl.LineWorld(goal="4")  # type: ignore[arg-type]
     with pytest.raises(rl.ConfigError, match="danger must be one of continue, end, restart"):
         rl.load_map("chapter", danger="explode")
     with pytest.raises(rl.ConfigError, match="reward 'goal' must be a finite number"):

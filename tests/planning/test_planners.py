@@ -55,7 +55,7 @@ def test_detour_through_danger_is_optimal_only_while_danger_is_cheap() -> None:
 
 
 def test_gamma_out_of_range_is_refused() -> None:
-    with pytest.raises(rl.ConfigError, match=r"gamma must be a number in \[0, 1\], got 1.5"):
+    with pytest.raises(rl.ConfigError, match=r"gamma must be in \[0, 1\], got 1.5"):
         rl.value_iteration("chapter", gamma=1.5)
 
 

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
+from rewardlab.checks import finite, unit_interval, whole
 from rewardlab.errors import ConfigError
 
 ALGORITHMS = ("q_learning", "sarsa", "expected_sarsa", "double_q", "monte_carlo")
@@ -55,14 +55,12 @@ class TDConfig:
     """Initial value of every Q-table entry."""
 
     def __post_init__(self) -> None:
-        _whole(self.episodes, "episodes", 1)
-        _number(self.alpha, "alpha")
+        whole(self.episodes, "episodes", 1)
+        finite(self.alpha, "alpha")
         if not 0.0 < self.alpha <= 1.0:
             raise ConfigError(f"alpha must be in (0, 1], got {self.alpha!r}", field="alpha")
         for name in ("gamma", "epsilon", "epsilon_min"):
-            value = _number(getattr(self, name), name)
-            if not 0.0 <= value <= 1.0:
-                raise ConfigError(f"{name} must be in [0, 1], got {value!r}", field=name)
+            unit_interval(getattr(self, name), name)
         if self.epsilon_min > self.epsilon and self.schedule in ("linear", "exponential"):
             raise ConfigError(
                 f"epsilon_min ({self.epsilon_min}) must not exceed epsilon ({self.epsilon}) "
@@ -74,29 +72,18 @@ class TDConfig:
                 f"unknown schedule {self.schedule!r}; choose one of {', '.join(SCHEDULES)}",
                 field="schedule",
             )
-        if not 0.0 < _number(self.decay_fraction, "decay_fraction") <= 1.0:
+        if not 0.0 < finite(self.decay_fraction, "decay_fraction") <= 1.0:
             raise ConfigError(
                 f"decay_fraction must be in (0, 1], got {self.decay_fraction!r}",
                 field="decay_fraction",
             )
-        if _number(self.temperature, "temperature") <= 0.0:
+        if finite(self.temperature, "temperature") <= 0.0:
             raise ConfigError(
                 f"temperature must be > 0, got {self.temperature!r}", field="temperature"
             )
         if self.max_steps is not None:
-            _whole(self.max_steps, "max_steps", 1)
-        _number(self.q_init, "q_init")
+            whole(self.max_steps, "max_steps", 1)
+        finite(self.q_init, "q_init")
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
-
-
-def _number(value: Any, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ConfigError(f"{name} must be a finite number, got {value!r}", field=name)
-    return float(value)
-
-
-def _whole(value: Any, name: str, minimum: int) -> None:
-    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise ConfigError(f"{name} must be a whole number ≥ {minimum}, got {value!r}", field=name)

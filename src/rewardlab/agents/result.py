@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from rewardlab.agents.config import TDConfig
 from rewardlab.envs.mdp import Event, TabularMDP
-from rewardlab.errors import ConvergenceError
+from rewardlab.errors import ConfigError, ConvergenceError
 from rewardlab.planning.paths import Rollout, greedy_rollout
 from rewardlab.planning.result import greedy_policy, optimal_action_mask
 
@@ -150,10 +150,16 @@ def greedy_is_optimal(mdp: TabularMDP, q: NDArray[np.float64], gamma: float) -> 
     with γ = 1) is not optimal.
     """
     from rewardlab.planning import policy_evaluation, value_iteration
+    from rewardlab.planning.reach import can_end
 
     optimum = float(mdp.start @ value_iteration(mdp, gamma=gamma).v)
+    policy = greedy_policy(q, mdp)
+    if gamma == 1.0 and not can_end(mdp, policy):
+        # Undiscounted, a walk that never ends is worth ±∞ (or 0 if nothing is paid): no
+        # need for thousands of evaluation sweeps to find that out.
+        return False
     try:
-        achieved = policy_evaluation(mdp, greedy_policy(q, mdp), gamma=gamma)
+        achieved = policy_evaluation(mdp, policy, gamma=gamma)
     except ConvergenceError:
         return False
     return abs(float(mdp.start @ achieved.v) - optimum) <= 1e-6 * max(1.0, abs(optimum))
@@ -178,9 +184,14 @@ def evaluate_greedy(
     max_steps: int | None = None,
 ) -> Evaluation:
     """Success rate and mean return of the greedy policy over ``episodes`` fresh episodes."""
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
+        raise ConfigError(
+            f"episodes must be a whole number ≥ 1, got {episodes!r}", field="episodes"
+        )
     rng = np.random.default_rng(seed)
     cap = max_steps or mdp.max_steps or 100
-    best = optimal_action_mask(q, 0.0)
+    # The same ties as the greedy path: actions within TIE_TOLERANCE of the best.
+    best = optimal_action_mask(q)
     cum = np.cumsum(mdp.prob, axis=2)
     goal = goal_outcomes(mdp)
     successes = 0

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from rewardlab.checks import unit_interval, whole
 from rewardlab.envs.actions import Action
 from rewardlab.envs.layout import DANGER, GOAL, SMALL_GOAL, WALL, Layout, parse_layout
 from rewardlab.envs.mdp import Event, TabularMDP
@@ -49,21 +50,14 @@ class GridWorld:
         object.__setattr__(self, "shaping", parse_choice(Shaping, self.shaping, "shaping"))
         if isinstance(self.rewards, dict):
             object.__setattr__(self, "rewards", Rewards.from_dict(self.rewards))
-        if not 0.0 <= self.slip < 1.0:
-            raise ConfigError(f"slip must be in [0, 1), got {self.slip!r}", field="slip")
-        if not 0.0 <= self.shaping_gamma <= 1.0:
+        if not isinstance(self.rewards, Rewards):
             raise ConfigError(
-                f"shaping_gamma must be in [0, 1], got {self.shaping_gamma!r}",
-                field="shaping_gamma",
+                f"rewards must be a reward table, got {self.rewards!r}", field="rewards"
             )
-        if (
-            isinstance(self.max_steps, bool)
-            or not isinstance(self.max_steps, int)
-            or self.max_steps < 1
-        ):
-            raise ConfigError(
-                f"max_steps must be a whole number ≥ 1, got {self.max_steps!r}", field="max_steps"
-            )
+        if not unit_interval(self.slip, "slip") < 1.0:
+            raise ConfigError("slip must be below 1 (at 1 a move never goes its way)", field="slip")
+        unit_interval(self.shaping_gamma, "shaping_gamma")
+        whole(self.max_steps, "max_steps", 1)
 
     @classmethod
     def from_text(cls, text: str, **settings: Any) -> GridWorld:

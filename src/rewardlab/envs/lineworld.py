@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from rewardlab.checks import whole
 from rewardlab.envs.actions import LineAction
 from rewardlab.envs.mdp import Event, TabularMDP
 from rewardlab.envs.rewards import Rewards
@@ -40,20 +41,18 @@ class LineWorld:
     def __post_init__(self) -> None:
         if isinstance(self.rewards, dict):
             object.__setattr__(self, "rewards", Rewards.from_dict(self.rewards))
-        if not 2 <= self.n_states <= 10_000:
-            raise ConfigError(f"n_states must be 2 to 10000, got {self.n_states}", field="n_states")
+        if not isinstance(self.rewards, Rewards):
+            raise ConfigError(
+                f"rewards must be a reward table, got {self.rewards!r}", field="rewards"
+            )
+        whole(self.n_states, "n_states", 2, 10_000)
         for name in ("goal", "start") + (("danger",) if self.danger is not None else ()):
-            value = getattr(self, name)
-            if not 0 <= value < self.n_states:
-                raise ConfigError(
-                    f"{name} must be a position 0 to {self.n_states - 1}, got {value}", field=name
-                )
+            whole(getattr(self, name), name, 0, self.n_states - 1)
         if self.start == self.goal:
             raise ConfigError("start and goal must be different positions", field="start")
         if self.danger in (self.goal, self.start):
             raise ConfigError("danger must not be the start or the goal", field="danger")
-        if self.max_steps < 1:
-            raise ConfigError(f"max_steps must be ≥ 1, got {self.max_steps}", field="max_steps")
+        whole(self.max_steps, "max_steps", 1)
 
     def replace(self, **changes: Any) -> LineWorld:
         """A copy with some settings changed (``None`` values keep the current setting)."""

@@ -10,7 +10,7 @@ from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.layout import parse_layout
 from rewardlab.envs.lineworld import LineWorld
 from rewardlab.envs.rewards import DangerMode, Rewards
-from rewardlab.errors import LayoutError, MapNotFoundError
+from rewardlab.errors import ConfigError, LayoutError, MapNotFoundError
 
 World = GridWorld | LineWorld
 """Anything :func:`load_map` returns."""
@@ -164,6 +164,15 @@ def load_map(name_or_path: str | Path = "chapter", **settings: Any) -> World:
     """
     overrides = {key: value for key, value in settings.items() if value is not None}
     name = str(name_or_path)
+    kind = LineWorld if name in LINE_MAPS else GridWorld
+    allowed = set(kind.__dataclass_fields__) - {"name", "layout"}
+    unknown = sorted(set(overrides) - allowed)
+    if unknown:
+        raise ConfigError(
+            f"{unknown[0]} does not apply to the {name} map; its settings are "
+            f"{', '.join(sorted(allowed))}",
+            field=unknown[0],
+        )
     if name in LINE_MAPS:
         return LineWorld(name=name, **{**LINE_MAPS[name][1], **overrides})
     if name in BUILTIN_MAPS:

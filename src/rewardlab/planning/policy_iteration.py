@@ -8,6 +8,7 @@ import numpy as np
 
 from rewardlab.envs.convert import as_mdp
 from rewardlab.errors import ConvergenceError
+from rewardlab.planning.reach import policy_toward_an_end
 from rewardlab.planning.result import PlanResult, optimal_action_mask
 from rewardlab.planning.value_iteration import check_gamma, policy_evaluation
 
@@ -17,14 +18,14 @@ def policy_iteration(
 ) -> PlanResult:
     """Policy iteration (Sutton & Barto §4.3).
 
-    Starts from "always the first action"; each round evaluates the policy exactly (to
+    Starts from a policy that heads for an episode's end by the fewest moves (so it has
+    finite values even with γ = 1); each round evaluates the policy exactly (to
     ``tolerance``) and switches every state to a greedy action, keeping the current action
     when it is still among the best so the loop cannot cycle between equal actions.
 
     Args:
         model: a TabularMDP, rewardlab world, map name or Gymnasium env with a model.
-        gamma: discount factor in [0, 1]; with γ = 1 the start policy must reach the end,
-            so prefer γ < 1.
+        gamma: discount factor in [0, 1].
         tolerance: accuracy of each policy evaluation.
         max_iterations: improvement rounds allowed.
 
@@ -36,7 +37,7 @@ def policy_iteration(
     """
     gamma = check_gamma(gamma)
     mdp = as_mdp(model)
-    policy = np.zeros(mdp.n_states, dtype=np.int64)
+    policy = policy_toward_an_end(mdp)
     for iteration in range(1, max_iterations + 1):
         evaluation = policy_evaluation(mdp, policy, gamma=gamma, tolerance=tolerance)
         best = optimal_action_mask(evaluation.q, 1e-8)

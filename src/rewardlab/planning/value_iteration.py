@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from rewardlab.checks import unit_interval
 from rewardlab.envs.convert import as_mdp
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import ConfigError, ConvergenceError
@@ -15,9 +16,7 @@ from rewardlab.planning.result import PlanResult, greedy_policy
 
 def check_gamma(gamma: float) -> float:
     """``gamma`` as a float in [0, 1], or a ConfigError naming it."""
-    if isinstance(gamma, bool) or not isinstance(gamma, int | float) or not 0.0 <= gamma <= 1.0:
-        raise ConfigError(f"gamma must be a number in [0, 1], got {gamma!r}", field="gamma")
-    return float(gamma)
+    return unit_interval(gamma, "gamma")
 
 
 def q_from_v(mdp: TabularMDP, v: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
