@@ -63,6 +63,7 @@ def __getattr__(name: str) -> _typing.Any:
 def __dir__() -> list[str]:
     return sorted({*globals(), *__all__})
 
+
 __version__ = "0.1.0"
 
 __all__ = [

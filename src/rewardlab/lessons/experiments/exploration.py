@@ -18,6 +18,7 @@ from rewardlab.lessons.experiments.base import (
 if TYPE_CHECKING:
     from rewardlab.agents.result import TrainResult
 
+
 def _no_exploration(seeds: list[int], episodes: int) -> ExperimentResult:
     # From the start the far goal is worth 4.58 (γ = 0.9) and the small one 0.8.
     world = load_map("two-goals")
