@@ -126,3 +126,26 @@ def reference_outcomes(
                     moves += [(slip / 2, (action + 1) % 4), (slip / 2, (action + 3) % 4)]
                 table[(r * cols + c, action)] = [(p, *move(r, c, a)) for p, a in moves]
     return table
+
+
+def reference_values_from_outcomes(
+    outcomes: dict[tuple[int, int], list[tuple[float, int, float, bool]]],
+    gamma: float,
+) -> dict[int, float]:
+    """V* by plain value iteration over :func:`reference_outcomes`' table (0 where no action)."""
+    value: dict[int, float] = {}
+    for _ in range(200_000):
+        delta = 0.0
+        best: dict[int, float] = {}
+        for (state, _action), results in outcomes.items():
+            total = sum(
+                p * (r + (0.0 if ended else gamma * value.get(s2, 0.0)))
+                for p, s2, r, ended in results
+            )
+            best[state] = max(best.get(state, total), total)
+        for state, v in best.items():
+            delta = max(delta, abs(v - value.get(state, 0.0)))
+        value = best
+        if delta < 1e-12:
+            return value
+    raise AssertionError("reference value iteration did not converge")

@@ -62,6 +62,9 @@ def test_every_schedule_trains_and_reports_its_epsilon(schedule: str) -> None:
     elif schedule in ("linear", "exponential"):
         assert eps[0] == 0.5 and eps[-1] == pytest.approx(0.01)
         assert np.all(np.diff(eps) <= 0)
+    elif schedule == "softmax":
+        assert set(eps.tolist()) == {0.0}  # softmax has no ε; the temperature explores
+        assert 0 < result.explored.sum() < result.lengths.sum()
     elif schedule == "random":
         assert set(eps.tolist()) == {1.0}
         assert np.array_equal(result.explored, result.lengths)  # every step explores
@@ -127,7 +130,10 @@ def test_a_greedy_policy_that_loops_is_reported() -> None:
     result = rl.train("maze", episodes=1, seed=0, epsilon=0.0)
     assert result.path is not None and not result.path.reached_goal
     assert result.optimal is False
-    assert "never reaches the goal" in result.path.verdict() or "step cap" in result.path.verdict()
+    assert result.path.verdict() == (
+        "the greedy policy loops after 3 steps (back at state 1) and never reaches the goal: "
+        "train longer or explore more"
+    )
 
 
 def test_evaluate_counts_successes_over_fresh_episodes() -> None:
@@ -348,3 +354,87 @@ def test_saving_where_no_folder_can_be_made_names_the_path(tmp_path) -> None:  #
     blocker.write_text("not a folder")
     with pytest.raises(rl.RunFileError, match=r"cannot write '.*a-file/run.npz'"):
         rl.save_run(rl.train("line", episodes=5, seed=0), blocker / "run.npz")
+
+
+@pytest.mark.parametrize("algo", ["q_learning", "sarsa", "expected_sarsa"])
+@pytest.mark.parametrize("world", ["chapter", "slippery"])
+def test_replaying_the_trace_with_the_textbook_rules_gives_the_same_table(
+    algo: str, world: str
+) -> None:
+    result = rl.train(world, algo=algo, episodes=30, seed=3, epsilon=0.2, trace=100_000)
+    assert len(result.trace) == result.steps  # every update was recorded
+    mdp = result.mdp
+    assert mdp is not None
+    q = np.zeros((mdp.n_states, mdp.n_actions))
+    alpha, gamma = result.config.alpha, result.config.gamma
+    for i, update in enumerate(result.trace):
+        s, a, s2 = update["state"], update["action"], update["next_state"]
+        assert update["old_q"] == q[s, a]
+        if update["terminated"]:
+            future = 0.0
+        elif algo == "q_learning":
+            future = q[s2].max()
+        elif algo == "sarsa":
+            following = result.trace[i + 1] if i + 1 < len(result.trace) else None
+            if following is None or following["episode"] != update["episode"]:
+                # Cut off by the step cap: SARSA chose a' there, but never took it.
+                future = update["future"]
+            else:
+                future = q[s2, following["action"]]
+        else:
+            eps = result.epsilons[update["episode"]]
+            future = eps * q[s2].mean() + (1 - eps) * q[s2].max()
+        assert update["future"] == pytest.approx(future, abs=1e-12)
+        q[s, a] += alpha * (update["reward"] + gamma * future - q[s, a])
+    np.testing.assert_allclose(q, result.q, rtol=0, atol=1e-12)
+
+
+def test_monte_carlo_learns_from_the_first_visit_only() -> None:
+    # One action; 0 → 1 pays 1, 1 → 0 pays 2, and the step cap of 3 stops the episode
+    # after 0 → 1 → 0 → 1. With α = 1 each Q is exactly its first visit's return.
+    mdp = rl.TabularMDP(
+        next_state=np.array([[[1]], [[0]]]),
+        prob=np.ones((2, 1, 1)),
+        reward=np.array([[[1.0]], [[2.0]]]),
+        terminated=np.zeros((2, 1, 1), dtype=bool),
+        start=np.array([1.0, 0.0]),
+        max_steps=3,
+    )
+    result = rl.train(mdp, algo="monte_carlo", episodes=1, alpha=1.0, gamma=0.5)
+    assert result.q[0, 0] == 1 + 0.5 * 2 + 0.25 * 1  # first visit at t = 0, not t = 2
+    assert result.q[1, 0] == 2 + 0.5 * 1
+    assert result.lengths.tolist() == [3]
+
+
+def test_monte_carlo_has_no_numba_kernel() -> None:
+    with pytest.raises(rl.ConfigError, match="Monte Carlo runs in Python only"):
+        rl.train("chapter", algo="monte_carlo", episodes=5, backend="numba")
+
+
+def test_evaluate_needs_at_least_one_episode() -> None:
+    with pytest.raises(rl.ConfigError, match="episodes must be a whole number ≥ 1, got 0"):
+        rl.train("line", episodes=5).evaluate(0)
+
+
+def test_policy_iteration_works_undiscounted() -> None:
+    plan = rl.policy_iteration("cliff", gamma=1.0)
+    assert plan.v[36] == -13.0
+    assert np.array_equal(plan.v, rl.value_iteration("cliff", gamma=1.0).v)
+
+
+def test_an_endless_undiscounted_walk_is_judged_quickly_as_not_optimal() -> None:
+    result = rl.train("cliff", episodes=2, seed=0, gamma=1.0, epsilon=0.0)
+    assert result.path is not None and result.path.loop
+    assert result.optimal is False
+
+
+def test_paths_on_slippery_maps_follow_the_intended_moves() -> None:
+    result = rl.train("slippery", episodes=3000, seed=0, gamma=0.99)
+    assert result.path is not None and result.path.stochastic
+    mdp = result.mdp
+    assert mdp is not None and mdp.slipped is not None
+    for state, action, following in zip(
+        result.path.states, result.path.actions, result.path.states[1:], strict=False
+    ):
+        k = int(np.flatnonzero(~mdp.slipped[state, action])[0])
+        assert following == mdp.next_state[state, action, k]

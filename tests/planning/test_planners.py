@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import rewardlab as rl
-from tests.reference import reference_values
+from tests.reference import reference_outcomes, reference_values, reference_values_from_outcomes
 
 LINE_Q_STAR = [[3.122, 4.58], [3.122, 6.2], [4.58, 8.0], [6.2, 10.0], [0.0, 0.0]]
 
@@ -65,3 +65,31 @@ def test_divergence_is_reported_not_hidden() -> None:
         rl.ConvergenceError, match="with gamma = 1 every episode must be able to end"
     ):
         rl.value_iteration(wandering_pays, gamma=1.0, max_iterations=500)
+
+
+@pytest.mark.parametrize(
+    ("name", "gamma", "rules"),
+    [
+        (
+            "cliff",
+            1.0,
+            {"danger_mode": "restart", "goal": -1, "step": -1, "wall": -1, "danger": -100},
+        ),
+        (
+            "slippery",
+            0.99,
+            {"slip": 2 / 3, "danger_mode": "end", "goal": 1, "step": 0, "wall": 0, "danger": 0},
+        ),
+        ("chapter", 0.9, {"slip": 0.2, "danger_mode": "end"}),
+    ],
+)
+def test_slip_and_danger_modes_match_the_reference(name: str, gamma: float, rules: dict) -> None:  # type: ignore[type-arg]
+    world = rl.load_map(name)
+    if name == "chapter":
+        world = rl.load_map(name, slip=0.2, danger="end")
+    plan = rl.value_iteration(world, gamma=gamma)
+    expected = reference_values_from_outcomes(
+        reference_outcomes(world.layout.to_text(), **rules), gamma
+    )
+    for state, value in expected.items():
+        assert plan.v[state] == pytest.approx(value, abs=1e-8)

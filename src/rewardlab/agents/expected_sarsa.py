@@ -22,10 +22,10 @@ def expected_sarsa(
 ) -> TrainResult:
     """Expected SARSA (van Seijen et al. 2009; Sutton & Barto §6.6).
 
-    Q(s,a) ← Q(s,a) + α [r + γ·Σ_a' π(a'
+    Q(s,a) ← Q(s,a) + α [r + γ·Σ_a' π(a'|s') Q(s',a') − Q(s,a)]
 
-    s') Q(s',a') − Q(s,a)]|Like SARSA but averages over the next action instead of sampling
-    it, which removes that source of noise.
+    Like SARSA but averages over the next action instead of sampling it, which removes
+    that source of noise.
 
     Args:
         mdp: the environment's model.

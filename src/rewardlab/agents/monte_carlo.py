@@ -13,6 +13,7 @@ from rewardlab.agents.exploration import epsilon_per_episode
 from rewardlab.agents.result import TrainResult, goal_outcomes
 from rewardlab.agents.runner import pick_backend, step_cap, training_rng
 from rewardlab.envs.mdp import TabularMDP
+from rewardlab.errors import ConfigError
 
 
 def monte_carlo(
@@ -27,20 +28,24 @@ def monte_carlo(
 
     Play a whole episode ε-greedily, then for the first visit of each (s, a) move Q toward
     the return that followed it: ``Q(s,a) ← Q(s,a) + α [G − Q(s,a)]``. No bootstrapping:
-    it waits for the real outcome, so it needs episodes that end.
+    it waits for the real outcome, so it needs episodes that end; an episode cut off by
+    the step cap still updates, with the return it had collected by then.
 
     Args:
         mdp: the environment's model.
         config: hyper-parameters; α is the step toward each return.
         seed: the same seed gives a bit-identical Q-table.
-        backend: accepted for symmetry; Monte Carlo always runs in Python.
+        backend: ``auto`` or ``python`` (Monte Carlo has no numba kernel).
         progress: called as ``progress(episodes_done, episodes)`` while training.
 
     Returns:
         The learned Q-table and the per-episode curves (``backend`` is ``python``).
     """
     config = config or TDConfig()
-    pick_backend(backend, mdp, config)
+    if pick_backend(backend, mdp, config) == "numba" and backend == "numba":
+        raise ConfigError(
+            "Monte Carlo runs in Python only; use --backend auto or python", field="backend"
+        )
     rng = training_rng(seed)
     n_actions, n_outcomes = mdp.n_actions, mdp.n_outcomes
     q = [config.q_init] * (mdp.n_states * n_actions)

@@ -10,9 +10,8 @@ dense ``S × A × S`` tensor is ever built: memory grows with states × actions 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import IntEnum
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -59,7 +58,6 @@ class TabularMDP:
     max_steps: int | None = None
     """Steps after which an episode is truncated (never terminated)."""
     name: str = "mdp"
-    extra: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         shape = self.next_state.shape
@@ -90,10 +88,6 @@ class TabularMDP:
     @property
     def n_outcomes(self) -> int:
         return int(self.next_state.shape[2])
-
-    @property
-    def deterministic(self) -> bool:
-        return self.n_outcomes == 1
 
     @property
     def terminal_mask(self) -> NDArray[np.bool_]:
@@ -164,7 +158,11 @@ def mdp_from_transitions(
                 next_state[s, a, k], prob[s, a, k] = s2, p
                 reward[s, a, k], terminated[s, a, k] = r, ended
             next_state[s, a, len(outcomes) :] = next_state[s, a, 0]
-    prob /= prob.sum(axis=2, keepdims=True)
+    totals = prob.sum(axis=2, keepdims=True)
+    if np.any(totals == 0):
+        s, a, _ = np.argwhere(totals == 0)[0]
+        raise ConfigError(f"state {s}, action {a} has no outcome with a probability above 0")
+    prob /= totals
     if start is None:
         start = np.full(n_states, 1.0 / n_states)
     start = np.asarray(start, dtype=np.float64)
