@@ -65,3 +65,26 @@ def test_activity_usage_errors_exit_2_with_one_line(run: Run) -> None:
 def test_activity_4_points_to_the_experiments(run: Run) -> None:
     code, out, _ = run("activity", "4", "--json")
     assert code == 0 and "rewardlab experiment no-exploration" in json.loads(out)["text"]
+
+
+def test_activity_1_without_values_says_it_checked_the_default_table(run: Run) -> None:
+    code, out, err = run("activity", "1")
+    assert (code, err) == (0, "")
+    lines = out.splitlines()
+    assert lines[1] == (
+        "No values given, so this checks the chapter's default table (goal +10, step -1, "
+        "wall -5, danger -10). Give your own, e.g.: rewardlab activity 1 --goal 20 --step -1 "
+        "--wall -3 --danger -15"
+    )
+    assert lines[-1] == "passed (the chapter's default table, not yours)"
+
+
+def test_activity_1_names_the_values_left_at_their_default(run: Run) -> None:
+    code, out, _ = run("activity", "1", "--goal", "5", "--danger", "-20")
+    assert code == 0
+    assert out.splitlines()[1] == (
+        "Not given (--step --wall), so the chapter's defaults are used: step -1, wall -5."
+    )
+    assert out.rstrip().endswith("\npassed")
+    code, out, _ = run("activity", "1", "--goal", "5", "--json")
+    assert json.loads(out)["defaults_used"] == ["step", "wall", "danger"]

@@ -68,19 +68,29 @@ def test_answers_option_grades_without_asking(run: Run) -> None:
     assert code == 0
     result = json.loads(out)
     assert result["score"] == 10.0 and result["correct"] == 10
-    code, out, _ = run("quiz", "--answers", "2,1", "--json")
+    code, out, _ = run("quiz", "--answers", "2,1,,,,,,,,", "--json")
     result = json.loads(out)
     assert (result["score"], result["wrong"], result["blank"]) == (-1.0, 2, 8)
 
 
 def test_answers_option_names_the_bad_entry(run: Run) -> None:
-    code, out, err = run("quiz", "--answers", "1,5")
+    code, out, err = run("quiz", "--answers", "1,5,,,,,,,,")
     assert code == 2 and out == ""
     assert err.startswith(
         "error: --answers, question q2: '5' is not an option: type a number 1 to 4"
     )
-    code, _, err = run("quiz", "--answers", ",".join(["1"] * 11))
-    assert code == 2 and "11 entries but the quiz has 10 questions" in err
+
+
+@pytest.mark.parametrize(
+    ("text", "count"), [("1", "1 entry"), ("2,1", "2 entries"), ("1," * 10, "11 entries")]
+)
+def test_answers_option_needs_one_entry_per_question(run: Run, text: str, count: str) -> None:
+    code, out, err = run("quiz", "--answers", text)
+    assert (code, out) == (2, "")
+    assert err == (
+        f"error: --answers has {count} but the quiz has 10 questions; give one per question, "
+        'leaving blanks empty, e.g. "1,2,,1,,,,,,"\n'
+    )
 
 
 @pytest.mark.parametrize(("text", "index"), [("1", 0), (" 2\n", 1), ("", None), ("S", None)])
@@ -94,5 +104,8 @@ def test_parse_answer_rejects(text: str) -> None:
         parse_answer(text, 2)
 
 
-def test_answer_list_leaves_the_rest_blank() -> None:
-    assert parse_answer_list("1,,s") == {"q1": 0, "q2": None, "q3": None}
+def test_answer_list_reads_empty_entries_and_s_as_blanks() -> None:
+    answers = parse_answer_list("1,,s,2,,,,,,2")
+    assert answers == {f"q{n}": None for n in range(1, 11)} | {"q1": 0, "q4": 1, "q10": 1}
+    with pytest.raises(ConfigError, match="--answers has 3 entries"):
+        parse_answer_list("1,,s")

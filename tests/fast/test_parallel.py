@@ -7,7 +7,7 @@ import pytest
 
 from rewardlab import train
 from rewardlab.errors import ConfigError
-from rewardlab.fast.parallel import parse_seed_range, train_many
+from rewardlab.fast.parallel import check_workers, parse_seed_range, train_many
 
 
 def test_parse_seed_range() -> None:
@@ -50,3 +50,20 @@ def test_bad_arguments_fail_before_any_worker() -> None:
         train_many("chapter", seeds=range(3), alpha=5.0)
     with pytest.raises(ConfigError, match="workers"):
         train_many("chapter", seeds=range(3), workers=0)
+
+
+@pytest.mark.parametrize("workers", [0, -1, 1.5, True, "2"])
+def test_check_workers_refuses_anything_but_a_whole_number_from_1(workers: object) -> None:
+    with pytest.raises(ConfigError, match=f"got {workers!r}; leave it out") as caught:
+        check_workers(workers)
+    assert caught.value.field == "workers"
+
+
+def test_check_workers_passes_good_counts_through() -> None:
+    assert check_workers(None) is None
+    assert check_workers(3) == 3
+
+
+def test_too_many_seeds_counts_every_range() -> None:
+    with pytest.raises(ConfigError, match=r"^at most 100000 seeds at once, got 100006 "):
+        parse_seed_range("0-5,10-100009")

@@ -36,6 +36,10 @@ def test_bad_sweeps_are_refused() -> None:
         sweep("chapter", grid={"episodes": [1]})
     with pytest.raises(ConfigError, match="NAME=V1"):
         parse_grid(["alpha"])
+    # The same check as train_many's, before any run.
+    for workers in (0, -1):
+        with pytest.raises(ConfigError, match=f"workers must be a whole number ≥ 1, got {workers}"):
+            sweep("chapter", workers=workers)
 
 
 def test_a_sweep_on_ray_matches_processes() -> None:
@@ -95,3 +99,25 @@ def test_bench_table_prints() -> None:
     result = CliRunner().invoke(app, ["bench", "--size", "tiny"])
     assert result.exit_code == 0, result.output
     assert "| FrozenLake 8×8 |" in result.stdout and "value iteration" in result.stdout
+    # A tiny run says its numbers mean nothing, first and next to the speed-up.
+    assert result.stdout.startswith("SMOKE RUN (--size tiny): a few episodes each")
+    assert "× (smoke run) |" in result.stdout
+
+
+def test_sweep_table_fits_80_columns_without_cutting_a_header(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setenv("COLUMNS", "80")
+    args = ["sweep", "--algo", "q_learning", "--algo", "expected_sarsa"]
+    result = CliRunner().invoke(app, [*args, "--grid", "alpha=0.1,0.5", "--seeds", "0-1"])
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    assert "…" not in result.stdout
+    assert max(map(len, lines)) <= 80
+    # The same for every row, so in the title; the headers wrap at their space.
+    assert lines[0].strip().startswith("Sweep on chapter (processes): episodes 500, backend ")
+    assert lines[1].split() == ["final", "final"]
+    header = ["algo", "alpha", "seed", "return", "success", "optimal", "steps", "ms"]
+    assert lines[2].split() == header
+    assert lines[4].split()[:3] == ["q_learning", "0.1", "0"]
+    assert [line.split()[0] for line in lines[4:12]] == ["q_learning"] * 4 + ["expected_sarsa"] * 4

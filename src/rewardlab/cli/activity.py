@@ -16,6 +16,9 @@ import typer
 from rewardlab.cli._common import GammaOption, JsonFlag, console, print_json
 from rewardlab.errors import ConfigError
 
+REWARD_NAMES = ("goal", "step", "wall", "danger")
+"""The reward-table options of activity 1, in the order the chapter lists them."""
+
 
 def _reward(name: str, example: str) -> object:
     return typer.Option(f"--{name}", help=f"Your reward for: {example}.")
@@ -27,6 +30,20 @@ ACTIVITY_4 = (
     "  rewardlab experiment too-much-exploration   ε = 1 finds everything and uses nothing\n"
     "Then say in your own words why a robot should sometimes try a new path."
 )
+
+
+def default_note(defaulted: list[str], rewards: object) -> str:
+    """Activity 1: say which values were not given, so the check used the chapter's own."""
+    if not defaulted:
+        return ""
+    values = ", ".join(f"{name} {getattr(rewards, name):+g}" for name in defaulted)
+    if len(defaulted) == len(REWARD_NAMES):
+        return (
+            f"No values given, so this checks the chapter's default table ({values}). "
+            "Give your own, e.g.: rewardlab activity 1 --goal 20 --step -1 --wall -3 --danger -15"
+        )
+    missing = " ".join(f"--{name}" for name in defaulted)
+    return f"Not given ({missing}), so the chapter's defaults are used: {values}."
 
 
 def activity(
@@ -59,8 +76,11 @@ def activity(
         return
     given = {"goal": goal, "step": step, "wall": wall, "danger": danger}
     rewards = Rewards(**{k: v for k, v in given.items() if v is not None})
+    defaulted = [name for name, value in given.items() if value is None]
+    note = ""
     if number == 1:
         report = activities.check_reward_table(rewards, map_name=map_name, gamma=gamma)
+        note = default_note(defaulted, rewards)
     elif number in (2, 3):
         if file is None:
             what = "your map file" if number == 2 else "your Q-table saved with np.save"
@@ -74,10 +94,13 @@ def activity(
     else:
         raise ConfigError(f"there is no activity {number}; the chapter has activities 1 to 4")
     if as_json:
-        print_json(report.to_dict())
+        extra = {"defaults_used": defaulted} if number == 1 else {}
+        print_json({**report.to_dict(), **extra})
     else:
         out = console()
         out.print(f"[bold]Activity {report.activity}: {report.title}[/]")
+        if note:
+            out.print(note, markup=False, soft_wrap=True)
         marks = {"ok": "[green]✔[/]", "advice": "[yellow]![/]", "problem": "[red]✘[/]"}
         for finding in report.findings:
             out.print(f" {marks[finding.level]} {finding.message}", soft_wrap=True)
@@ -85,6 +108,8 @@ def activity(
             out.print("\nThe best robot's path:")
             out.print(report.drawing, markup=False, end="")
         verdict = "[green]passed[/]" if report.passed else "[red]not yet: fix the ✘ lines[/]"
+        if number == 1 and len(defaulted) == len(REWARD_NAMES):
+            verdict += " (the chapter's default table, not yours)"
         out.print(verdict)
     if not report.passed:
         raise typer.Exit(code=1)

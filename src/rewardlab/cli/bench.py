@@ -14,6 +14,12 @@ SizeOption = Annotated[
 ]
 
 
+SMOKE_NOTE = (
+    "SMOKE RUN (--size tiny): a few episodes each, checking that every side runs. Its "
+    "speeds and ratios mean nothing; run `rewardlab bench` for real figures."
+)
+
+
 def bench(size: SizeOption = "full", as_json: JsonFlag = False) -> None:
     """Measure steps per second of each way to learn, and value iteration, on this machine."""
     from rewardlab.fast.bench import run_bench
@@ -28,7 +34,9 @@ def bench(size: SizeOption = "full", as_json: JsonFlag = False) -> None:
 def markdown_tables(report: dict[str, Any]) -> str:
     """The report as Markdown tables (what the README shows)."""
     m = report["machine"]
-    lines = [
+    smoke = bool(report.get("smoke"))
+    lines = [SMOKE_NOTE, ""] if smoke else []
+    lines += [
         f"Machine: {m['cores']} cores, {m['cpu']}, Python {m['python']}; numba start "
         f"(import + load or compile): {report['numba_start_seconds']:.2f} s",
         "",
@@ -47,7 +55,8 @@ def markdown_tables(report: dict[str, Any]) -> str:
         f"| many seeds (numba) | seeds | 1 worker | {many['workers']} workers | speed-up |",
         "|---|---:|---:|---:|---:|",
         f"| {many['env']} | {many['seeds']} | {_rate(many['one_worker_steps_per_second'])} "
-        f"| {_rate(many['all_workers_steps_per_second'])} | {many['speedup']:.2f}× |",
+        f"| {_rate(many['all_workers_steps_per_second'])} | {many['speedup']:.2f}×"
+        f"{' (smoke run)' if smoke else ''} |",
         "",
         "| value iteration (γ 0.9) | states | sweeps | seconds |",
         "|---|---:|---:|---:|",

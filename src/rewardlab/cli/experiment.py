@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from rewardlab.cli._common import JsonFlag, console, print_json
+from rewardlab.cli.plot import check_folder
 
 
 def experiment(
@@ -45,7 +46,10 @@ def experiment(
             table.add_row(entry["name"], entry["title"], entry["section"])
         console().print(table)
         return
-    result = find(name).run(seeds=seeds, episodes=episodes)
+    chosen = find(name)
+    if out is not None:
+        check_folder(out, "--out", "the figures")
+    result = chosen.run(seeds=seeds, episodes=episodes)
     figure_path = None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)

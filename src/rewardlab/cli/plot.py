@@ -13,6 +13,28 @@ from rewardlab.errors import ConfigError
 FORMATS = ("png", "svg")
 
 
+def check_folder(path: Path, option: str, contents: str) -> None:
+    """Refuse an output folder that is, or lies under, an existing file (before any work).
+
+    Raises:
+        ConfigError: ``path`` or one of its parents exists and is not a folder.
+    """
+    for folder in (path, *path.parents):
+        if not folder.exists():
+            continue
+        if folder.is_dir():
+            return
+        if folder == path:
+            raise ConfigError(
+                f"{option} {path} is a file; give a folder for {contents}", field=option.lstrip("-")
+            )
+        raise ConfigError(
+            f"{option} {path}: {folder} is a file, so it cannot hold a folder; "
+            f"give a folder for {contents}",
+            field=option.lstrip("-"),
+        )
+
+
 def plot(
     out: Annotated[Path, typer.Option("--out", help="Directory to write the figures into.")],
     map_name: MapOption = "chapter",
@@ -24,6 +46,7 @@ def plot(
     """Train Q-learning on MAP and write its figures into DIR (nothing opens a window)."""
     if image_format not in FORMATS:
         raise ConfigError(f"--format must be png or svg, got {image_format!r}", field="format")
+    check_folder(out, "--out", "the figures")
     from rewardlab import plots
     from rewardlab.agents.train import train
     from rewardlab.envs.maps import load_map

@@ -37,17 +37,27 @@ def parse_answer(text: str, n_options: int) -> int | None:
 
 
 def parse_answer_list(text: str) -> dict[str, int | None]:
-    """``--answers "1,2,,s,1"``: one entry per question in order; missing ones are blank."""
+    """``--answers "1,2,,s,1,1,2,3,1,"``: exactly one entry per question, in order.
+
+    A blank is an empty entry (or ``s``), so a short list is never read as "the rest blank".
+
+    Raises:
+        ConfigError: a number of entries other than the number of questions, or an entry
+            that is not an option of its question.
+    """
     from rewardlab.lessons.quiz import QUESTIONS
 
     entries = text.split(",")
-    if len(entries) > len(QUESTIONS):
+    if len(entries) != len(QUESTIONS):
+        blanks = ",".join(["1", "2", "", "1"] + [""] * (len(QUESTIONS) - 4))
         raise ConfigError(
-            f"--answers has {len(entries)} entries but the quiz has {len(QUESTIONS)} questions",
+            f"--answers has {len(entries)} entr{'y' if len(entries) == 1 else 'ies'} but the "
+            f"quiz has {len(QUESTIONS)} questions; give one per question, leaving blanks "
+            f'empty, e.g. "{blanks}"',
             field="answers",
         )
     answers: dict[str, int | None] = {}
-    for question, entry in zip(QUESTIONS, entries, strict=False):
+    for question, entry in zip(QUESTIONS, entries, strict=True):
         try:
             answers[question.id] = parse_answer(entry, len(question.options))
         except ConfigError as error:
@@ -110,8 +120,8 @@ def quiz(
         str | None,
         typer.Option(
             "--answers",
-            help='Grade without asking: option numbers in question order, e.g. "1,2,,1" '
-            "(empty or s = blank).",
+            help="Grade without asking: one option number per question, in order, "
+            'blanks left empty (or s), e.g. "1,2,,1,,,,,,".',
         ),
     ] = None,
     as_json: JsonFlag = False,

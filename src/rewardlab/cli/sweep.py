@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
 from rewardlab.cli._common import JsonFlag, MapOption, console, print_json
+from rewardlab.cli.plot import check_folder
 
 
 def sweep(
@@ -41,6 +42,8 @@ def sweep(
     from rewardlab.fast.sweep import parse_grid
     from rewardlab.fast.sweep import sweep as run_sweep
 
+    if out is not None:
+        check_folder(out, "--out", "sweep.csv, sweep.json and sweep.png")
     result = run_sweep(
         map_name,
         algos=algo or ["q_learning"],
@@ -58,12 +61,42 @@ def sweep(
     if as_json:
         print_json({"executor": result.executor, "rows": result.rows})
         return
+    console().print(sweep_table(result.rows, f"Sweep on {map_name} ({result.executor})"))
+
+
+HEADERS = {"final_return": "final return", "final_success": "final success", "seconds": "ms"}
+"""Column titles with a space, so a narrow terminal wraps them instead of cutting them."""
+OUTCOMES = ("seed", "final_return", "final_success", "optimal", "steps", "seconds")
+"""Columns always shown; the others (algorithm, settings, backend) move into the title
+when every row has the same value."""
+
+
+def sweep_table(rows: list[dict[str, Any]], title: str) -> Any:
+    """The sweep as a rich table; a sweep of one or two settings fits 80 columns uncut.
+
+    Columns every row shares go into the title and headers wrap at their space; a very
+    wide sweep can still be squeezed (``--json`` or ``--out`` then give every value).
+    """
+    from rich import box
     from rich.table import Table
 
-    table = Table(title=f"Sweep on {map_name} ({result.executor})")
-    columns = list(result.rows[0])
+    shared = [c for c in rows[0] if c not in OUTCOMES and len({str(r[c]) for r in rows}) == 1]
+    if shared:
+        title += ": " + ", ".join(f"{c} {_cell(c, rows[0][c])}" for c in shared)
+    # Rules only under the header: the column borders cost a third of 80 columns.
+    table = Table(title=title, box=box.SIMPLE_HEAD, show_edge=False, padding=(0, 1, 0, 0))
+    columns = [c for c in rows[0] if c not in shared]
     for column in columns:
-        table.add_column(column)
-    for row in result.rows:
-        table.add_row(*(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row.values()))
-    console().print(table)
+        header = HEADERS.get(column, column)
+        # As wide as its longest word or value: headers wrap at the space, nothing is cut.
+        width = max([*map(len, header.split()), *(len(_cell(column, r[column])) for r in rows)])
+        table.add_column(header, min_width=width, max_width=width)
+    for row in rows:
+        table.add_row(*(_cell(c, row[c]) for c in columns))
+    return table
+
+
+def _cell(column: str, value: Any) -> str:
+    if column == "seconds":
+        return f"{value * 1000:.2g}"
+    return f"{value:.3g}" if isinstance(value, float) else str(value)

@@ -3,15 +3,19 @@
 from __future__ import annotations
 
 import json
-from typing import Annotated, Any
+import warnings
+from pathlib import Path
+from typing import IO, Annotated, Any
 
 import typer
 
 from rewardlab.cli._common import GammaOption, JsonFlag, SeedOption, console, print_json
+from rewardlab.cli.plot import check_folder
 from rewardlab.errors import ConfigError
 
 MAX_Q_ROWS = 40
 """Q-table rows printed in the terminal; ``--json`` or ``--export`` give all of them."""
+FIGURE_SUFFIXES = (".png", ".svg")
 
 
 def make_env(map_name: str | None, env_id: str | None, env_kwargs: str | None) -> Any:
@@ -40,7 +44,11 @@ def make_env(map_name: str | None, env_id: str | None, env_kwargs: str | None) -
     import rewardlab  # noqa: F401 - registers rewardlab's own ids
 
     try:
-        return gym.make(env_id, **kwargs)
+        # Gymnasium warns on stderr before raising (an old version, say); its message
+        # reaches the learner once, inside our one error line.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return gym.make(env_id, **kwargs)
     except gym.error.Error as error:
         raise ConfigError(f"cannot make Gymnasium env {env_id!r}: {error}", field="env") from None
     except TypeError as error:
@@ -111,6 +119,10 @@ def train(
         raise ConfigError(
             "--save and --export keep one run; drop --seeds or use --seed", field="seeds"
         )
+    if plot is not None:
+        check_figure_path(plot)
+    if export is not None:
+        check_folder(Path(export), "--export", "q.csv, curves.csv and run.json")
     settings: dict[str, Any] = dict(
         algo=algo,
         episodes=episodes,
@@ -161,10 +173,7 @@ def train_seeds(
             many = train_many(env, seeds=seeds, **settings)
     written = None
     if plot is not None:
-        from pathlib import Path
-
-        written = str(Path(plot))
-        many.plot(window=max(1, settings["episodes"] // 50)).savefig(written)
+        written = write_figure(many.plot(window=max(1, settings["episodes"] // 50)), Path(plot))
     summary = many.summary()
     if as_json:
         print_json({**summary, "plot": written})
@@ -187,6 +196,39 @@ def train_seeds(
         out.print(f"greedy policy optimal for {share:.0%} of seeds (checked by value iteration)")
     if written:
         out.print(f"wrote the mean ± band curve to {written}")
+
+
+def check_figure_path(plot: str) -> None:
+    """Refuse a ``--plot`` path that could not be written, before any training starts."""
+    path = Path(plot)
+    if path.suffix.lower() not in FIGURE_SUFFIXES:
+        raise ConfigError(
+            f"--plot {plot} must end in .png or .svg (got {path.suffix or 'no suffix'!r}); "
+            "e.g. --plot curve.png",
+            field="plot",
+        )
+    if path.is_dir():
+        raise ConfigError(
+            f"--plot {plot} is a folder; give a file name such as {path / 'curve.png'}",
+            field="plot",
+        )
+    folder = path.parent
+    if not folder.is_dir():
+        raise ConfigError(
+            f"--plot {plot}: the folder {folder} does not exist; create it first "
+            "or write the figure somewhere else",
+            field="plot",
+        )
+
+
+def write_figure(figure: Any, path: Path) -> str:
+    """Save ``figure`` to ``path`` atomically: a reader never sees half an image."""
+    from rewardlab.agents.saving import atomic_write
+
+    def write(file: IO[bytes]) -> None:
+        figure.savefig(file, format=path.suffix.lower().lstrip("."))
+
+    return str(atomic_write(path, write))
 
 
 def train_with_progress_bar(env: Any, settings: dict[str, Any]) -> Any:

@@ -55,7 +55,8 @@ def run_bench(size: str = "full") -> dict[str, Any]:
         size: ``full`` (the README's figures, about a minute) or ``tiny`` (seconds; for tests).
 
     Returns:
-        ``machine``, ``learning`` (one row per environment: steps/s of each side and the
+        ``machine``, ``size``, ``smoke`` (true for ``tiny``, whose figures mean nothing),
+        ``learning`` (one row per environment: steps/s of each side and the
         ratios to the usual loop), ``many_seeds`` (1 worker against all cores),
         ``value_iteration`` (seconds per grid) and ``numba_start_seconds``.
 
@@ -74,6 +75,8 @@ def run_bench(size: str = "full") -> dict[str, Any]:
     return {
         "machine": machine(),
         "size": size,
+        # Too few episodes for steady timings: a check that every side runs, not a measure.
+        "smoke": size == "tiny",
         "numba_start_seconds": start_seconds,
         "learning": learning,
         "many_seeds": _many_seeds(work),

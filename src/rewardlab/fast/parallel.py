@@ -38,7 +38,7 @@ def parse_seed_range(text: str) -> list[int]:
         ConfigError: text that is not whole numbers and ranges, a range that runs
             backwards, a seed repeated, or more than 100,000 seeds.
     """
-    seeds: list[int] = []
+    ranges: list[range] = []
     for part in str(text).replace(" ", "").split(","):
         match = re.fullmatch(r"(\d+)(?:-(\d+))?", part)
         if match is None:
@@ -51,12 +51,36 @@ def parse_seed_range(text: str) -> list[int]:
             raise ConfigError(
                 f"seed range {part!r} runs backwards; write it as {last}-{first}", field="seeds"
             )
-        if len(seeds) + last - first + 1 > MAX_SEEDS:
-            raise ConfigError(f"at most {MAX_SEEDS} seeds at once, got more", field="seeds")
-        seeds.extend(range(first, last + 1))
+        ranges.append(range(first, last + 1))
+    # Counted before any list is built, so 0-999999999 fails at once instead of filling memory.
+    count = sum(len(r) for r in ranges)
+    if count > MAX_SEEDS:
+        raise ConfigError(
+            f"at most {MAX_SEEDS} seeds at once, got {count} ({text!r}); "
+            "split them over several runs",
+            field="seeds",
+        )
+    seeds = [seed for r in ranges for seed in r]
     if len(set(seeds)) != len(seeds):
         raise ConfigError(f"seeds {text!r} name some seed twice", field="seeds")
     return seeds
+
+
+def check_workers(workers: Any) -> int | None:
+    """``workers`` checked: a whole number ≥ 1, or ``None`` for one process per core.
+
+    Raises:
+        ConfigError: anything else, 0 and negative numbers included.
+    """
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
+        raise ConfigError(
+            f"workers must be a whole number ≥ 1, got {workers!r}; "
+            "leave it out to use one process per core",
+            field="workers",
+        )
+    return workers
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,11 +180,7 @@ def train_many(
     seed_list = parse_seed_range(seeds) if isinstance(seeds, str) else [int(s) for s in seeds]
     if not seed_list:
         raise ConfigError("seeds is empty; give at least one seed, e.g. 0-9", field="seeds")
-    if workers is not None and (
-        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
-    ):
-        raise ConfigError(f"workers must be a whole number ≥ 1, got {workers!r}", field="workers")
-    count = min(workers or os.cpu_count() or 1, len(seed_list))
+    count = min(check_workers(workers) or os.cpu_count() or 1, len(seed_list))
     started = time.perf_counter()
     # A one-episode run here checks every argument before any worker starts.
     probe = train(env, seed=seed_list[0], **{**train_kwargs, "episodes": 1})

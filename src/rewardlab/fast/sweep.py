@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from rewardlab.agents.config import algorithm_name
 from rewardlab.errors import ConfigError
+from rewardlab.fast.parallel import check_workers
 
 EXECUTORS = ("processes", "ray")
 SWEEPABLE = ("alpha", "gamma", "epsilon", "temperature", "q_init", "epsilon_min")
@@ -103,14 +104,16 @@ def sweep(
         ``final_return``, ``final_success``, ``optimal``, ``steps``, ``seconds``, ``backend``.
 
     Raises:
-        ConfigError: an unknown executor, algorithm or swept name, an empty sweep, or
-            Ray missing when ``executor="ray"``.
+        ConfigError: an unknown executor, algorithm or swept name, an empty sweep, a
+            worker count that is not a whole number ≥ 1, or Ray missing when
+            ``executor="ray"``.
     """
     if executor not in EXECUTORS:
         raise ConfigError(
             f"unknown executor {executor!r}; choose one of {', '.join(EXECUTORS)}",
             field="executor",
         )
+    check_workers(workers)
     grid = dict(grid or {})
     for name, values in grid.items():
         if name not in SWEEPABLE:
