@@ -43,7 +43,8 @@ def test_bad_sweeps_are_refused() -> None:
 
 
 def test_a_sweep_on_ray_matches_processes() -> None:
-    ray = pytest.importorskip("ray")
+    import ray  # in the dev extra: a missing Ray fails here rather than skipping
+
     ray.init(num_cpus=2, include_dashboard=False)
     try:
         on_ray = sweep(

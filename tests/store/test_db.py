@@ -20,7 +20,10 @@ def url(request: pytest.FixtureRequest, tmp_path: Path) -> str:
     if request.param == "sqlite":
         return f"sqlite:///{tmp_path / 'lab.sqlite3'}"
     if POSTGRES_URL is None:
-        pytest.skip("REWARDLAB_TEST_POSTGRES_URL is unset: run the suite with scripts/test.sh")
+        message = "REWARDLAB_TEST_POSTGRES_URL is unset: run the suite with scripts/test.sh"
+        if os.environ.get("CI"):
+            pytest.fail(message)  # CI must test PostgreSQL, never skip it
+        pytest.skip(message)
     engine = create_engine(POSTGRES_URL)
     tables = MetaData()
     tables.reflect(engine)
