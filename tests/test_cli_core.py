@@ -164,3 +164,29 @@ def test_train_many_seeds_reports_their_spread(tmp_path: Path) -> None:
 def test_plot_without_seeds_is_refused() -> None:
     done = rewardlab("train", "--plot", "x.png")
     assert done.returncode == 2 and "--plot draws the mean over --seeds" in done.stderr
+
+
+def test_train_saves_and_exports_a_run_that_loads_back(tmp_path: Path) -> None:
+    import rewardlab as rl
+
+    done = rewardlab(
+        "train",
+        "--map",
+        "line",
+        "--episodes",
+        "50",
+        "--save",
+        str(tmp_path / "run.npz"),
+        "--export",
+        str(tmp_path / "out"),
+        "--json",
+    )
+    assert done.returncode == 0, done.stderr
+    payload = json.loads(done.stdout)
+    loaded = rl.load_run(payload["saved"])
+    assert loaded.q.tolist() == payload["q"]
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [
+        "curves.csv",
+        "q.csv",
+        "run.json",
+    ]

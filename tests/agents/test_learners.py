@@ -438,3 +438,13 @@ def test_paths_on_slippery_maps_follow_the_intended_moves() -> None:
     ):
         k = int(np.flatnonzero(~mdp.slipped[state, action])[0])
         assert following == mdp.next_state[state, action, k]
+
+
+def test_a_step_cut_off_by_the_time_limit_still_bootstraps() -> None:
+    # Every Q starts at 1, so bootstrapping from the next state shows in the target.
+    result = rl.train("line", episodes=4, seed=0, max_steps=1, trace=10, epsilon=0.0, q_init=1.0)
+    assert result.lengths.tolist() == [1, 1, 1, 1]
+    first = result.trace[0]
+    assert (first["terminated"], first["future"]) == (False, 1.0)
+    assert first["target"] == first["reward"] + 0.9 * 1.0
+    assert all(update["target"] != update["reward"] for update in result.trace)
