@@ -58,32 +58,11 @@ def value_table(
     return table
 
 
-def q_table(world: World, q: NDArray[np.float64], title: str = "Q-table") -> Any:
-    """A rich Table with one row per state and one column per action."""
-    from rich.table import Table
-
-    mdp = world.mdp()
-    table = Table(title=title)
-    table.add_column("state", justify="right")
-    table.add_column("cell")
-    for name in mdp.action_names:
-        table.add_column(name, justify="right")
-    terminal = mdp.terminal_mask
-    cols = world.shape[1]
-    for state in range(mdp.n_states):
-        if terminal[state]:
-            continue
-        best = q[state].max()
-        values = [f"[bold]{x:.3f}[/]" if x == best else f"{x:.3f}" for x in q[state]]
-        table.add_row(str(state), f"({state // cols}, {state % cols})", *values)
-    return table
-
-
 ARROWS = {"up": "↑", "right": "→", "down": "↓", "left": "←"}
 """Arrow of each named move, whatever number an environment gives it."""
 
 
-def q_table_from_mdp(mdp: Any, q: NDArray[np.float64], *, limit: int = 40) -> Any:
+def q_table(mdp: Any, q: NDArray[np.float64], *, limit: int = 40) -> Any:
     """The Q-table of any MDP as a rich Table (decision states only, at most ``limit`` rows)."""
     from rich.table import Table
 

@@ -267,7 +267,7 @@ def train_with_progress_bar(env: Any, settings: dict[str, Any]) -> Any:
 
 def show_result(result: Any) -> None:
     """Print a run the way a learner reads it: Q-table, policy on the grid, path, verdict."""
-    from rewardlab.cli.grids import policy_grid, q_table_from_mdp
+    from rewardlab.cli.grids import policy_grid, q_table
 
     out = console()
     out.print(
@@ -283,7 +283,7 @@ def show_result(result: Any) -> None:
     if result.mdp is None:
         out.print("(this env has no known model: no path or optimality check)")
         return
-    out.print(q_table_from_mdp(result.mdp, result.q, limit=MAX_Q_ROWS))
+    out.print(q_table(result.mdp, result.q, limit=MAX_Q_ROWS))
     grid = policy_grid(result.mdp, result.policy)
     if grid:
         out.print("[bold]Greedy policy[/]")
