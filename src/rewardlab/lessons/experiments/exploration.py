@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.layout import GOAL
 from rewardlab.envs.maps import load_map
 from rewardlab.lessons.experiments.base import (
+    Arm,
     Experiment,
     ExperimentResult,
+    Measure,
     greedy_walk,
     percent,
     run_arm,
@@ -17,6 +19,19 @@ from rewardlab.lessons.experiments.base import (
 
 if TYPE_CHECKING:
     from rewardlab.agents.result import TrainResult
+
+
+def _decaying_arm(world: Any, seeds: list[int], measure: Measure, episodes: int) -> Arm:
+    """The remedy both exploration experiments compare with: ε from 1 down to 0.01."""
+    return run_arm(
+        "ε 1 → 0.01 (linear)",
+        world,
+        seeds,
+        measure,
+        episodes=episodes,
+        epsilon=1.0,
+        schedule="linear",
+    )
 
 
 def _no_exploration(seeds: list[int], episodes: int) -> ExperimentResult:
@@ -33,15 +48,7 @@ def _no_exploration(seeds: list[int], episodes: int) -> ExperimentResult:
 
     greedy = run_arm("ε = 0", world, seeds, measure, episodes=episodes, epsilon=0.0)
     little = run_arm("ε = 0.1", world, seeds, measure, episodes=episodes, epsilon=0.1)
-    decaying = run_arm(
-        "ε 1 → 0.01 (linear)",
-        world,
-        seeds,
-        measure,
-        episodes=episodes,
-        epsilon=1.0,
-        schedule="linear",
-    )
+    decaying = _decaying_arm(world, seeds, measure, episodes)
     conclusion = (
         f"With ε = 0 the robot settles for the +2 goal next to it: it heads for the +10 goal "
         f"in {percent(greedy.mean('big_goal'))} of {len(seeds)} seeds "
@@ -72,15 +79,7 @@ def _too_much_exploration(seeds: list[int], episodes: int) -> ExperimentResult:
 
     random = run_arm("ε = 1", world, seeds, measure, episodes=episodes, epsilon=1.0)
     balanced = run_arm("ε = 0.1", world, seeds, measure, episodes=episodes, epsilon=0.1)
-    decaying = run_arm(
-        "ε 1 → 0.01 (linear)",
-        world,
-        seeds,
-        measure,
-        episodes=episodes,
-        epsilon=1.0,
-        schedule="linear",
-    )
+    decaying = _decaying_arm(world, seeds, measure, episodes)
     conclusion = (
         f"With ε = 1 the robot still acts at random at the end of training: "
         f"{random.mean('late_return'):+.0f} per episode in the last tenth, against "
