@@ -36,7 +36,7 @@ def test_8_12_prints_the_real_floating_point_result() -> None:
     run = run_example("8.12")
     assert run.output == "Updated Q-Value: 1.4500000000000002\n"
     assert run.example.chapter_output == "Updated Q-Value: 1.45\n"
-    assert "binary" in run.example.note
+    assert run.example.note.startswith("0.1 has no exact binary form (14.5 does)")
 
 
 def test_8_13_is_seeded_and_compared_with_q_star() -> None:
@@ -51,6 +51,8 @@ def test_8_13_is_seeded_and_compared_with_q_star() -> None:
     assert first.output.startswith("Trained Q-Table:\n[[")
     assert "Exact Q* from value iteration" in first.follow_up
     assert "[ 3.122  4.58 ]" in first.follow_up
+    assert "Largest gap |Q − Q*| = 0.002." in first.follow_up
+    assert "Random moves are enough here" in first.follow_up
 
 
 def test_activity_3_builds_a_6_by_4_table() -> None:

@@ -78,6 +78,18 @@ def _compare_with_optimum(namespace: dict[str, Any]) -> str:
         f"Exact Q* from value iteration (γ = {gamma:g}):\n{np.round(optimum, 3)}\n"
         f"Largest gap |Q − Q*| = {gap:.3f}. The greedy policy moves right in "
         f"{greedy_right} of {len(moving)} non-goal states (Q* says right in all of them). "
+        + _verdict_on_gap(gap)
+    )
+
+
+def _verdict_on_gap(gap: float) -> str:
+    if gap < 0.01:
+        # A random walk from 0 to 4 takes about 16 moves, so 100 episodes make ~1,600 updates.
+        return (
+            "Random moves are enough here: Q-learning is off-policy, so 100 episodes of "
+            "wandering already pin down Q* to within 0.01."
+        )
+    return (
         "Random moves for only 100 episodes with α = 0.1 leave the table short of Q*; "
         "`rewardlab train --map line` learns it fully."
     )
@@ -158,8 +170,8 @@ new_q_value = old_q_value + learning_rate * (
 print("Updated Q-Value:", new_q_value)
 """,
             "Updated Q-Value: 1.45\n",
-            "0.1 and 14.5 have no exact binary form, so 0.1 × 14.5 lands one bit above 1.45 "
-            "and Python prints 1.4500000000000002 (round(new_q_value, 2) gives 1.45).",
+            "0.1 has no exact binary form (14.5 does), so 0.1 × 14.5 lands one bit above "
+            "1.45 and Python prints 1.4500000000000002 (round(new_q_value, 2) gives 1.45).",
         ),
         Example(
             "8.13",
