@@ -285,3 +285,50 @@ def test_a_whole_float_counts_as_an_integer(client: TestClient) -> None:
     assert client.post("/api/solve", json={"map": "chapter", "max_steps": 10.0}).status_code == 200
     graded = client.post("/api/quiz/grade", json={"answers": {"q1": 0.0}}).json()
     assert graded["correct"] == 1
+
+
+def _trained(client: TestClient, **settings: object) -> dict[str, object]:
+    response = client.post("/api/train", json={"trace": 0, **settings})
+    assert response.status_code == 200, response.json()
+    body: dict[str, object] = response.json()
+    return body
+
+
+@pytest.mark.parametrize(
+    ("settings", "total", "optimal"),
+    [
+        # The recipes of 8.6 and Activity 4, on two-goals with 500 episodes (seed 0).
+        ({"epsilon": 0.0}, 1.0, False),  # settles for the small goal
+        ({"epsilon": 0.3}, 1.0, False),  # not enough exploration in 500 episodes
+        ({"epsilon": 0.3, "episodes": 2000}, 7.0, True),
+        ({"epsilon": 0.5}, 7.0, True),  # finds the real goal
+        ({"epsilon": 1.0, "schedule": "linear"}, 7.0, True),
+    ],
+)
+def test_the_exploration_recipes_show_their_lesson_on_two_goals(
+    client: TestClient, settings: dict[str, object], total: float, optimal: bool
+) -> None:
+    body = _trained(client, map="two-goals", **settings)
+    path = body["path"]
+    assert isinstance(path, dict)
+    assert (path["total_reward"], body["optimal"]) == (total, optimal)
+
+
+@pytest.mark.parametrize("name", ["chapter", "maze"])
+def test_no_exploration_still_finds_a_best_path_where_every_step_costs(
+    client: TestClient, name: str
+) -> None:
+    # What 8.6 says: untried moves (Q = 0) beat tried ones (Q < 0), so ε = 0 still explores.
+    assert _trained(client, map=name, epsilon=0.0)["optimal"] is True
+
+
+def test_training_lists_every_action_tied_for_best(client: TestClient) -> None:
+    body = _trained(client, map="chapter", episodes=1)
+    q, policy, ties = body["q"], body["policy"], body["best_actions"]
+    assert isinstance(q, list) and isinstance(policy, list) and isinstance(ties, list)
+    assert ties[24] == []  # the goal decides nothing
+    untouched = [
+        state for state, row in enumerate(q) if row == [0.0] * 4 and policy[state] is not None
+    ]
+    assert untouched and all(ties[state] == [UP, RIGHT, DOWN, LEFT] for state in untouched)
+    assert all(policy[s] == ties[s][0] for s in range(25) if policy[s] is not None)

@@ -73,11 +73,16 @@ def test_the_goal_ends_play_until_reset(lab: Page) -> None:
     for move in ["right"] * 4 + ["down"] * 4:
         lab.get_by_test_id(f"move-{move}").click()
     current, total, message = readout(lab)
-    assert (current, total) == ("10", "3")
-    assert message.startswith("reached the goal: +10")
+    assert (current, total) == ("+10", "+3")  # signed, as on the bars
+    assert message == "reached the goal: +10. Total +3 in 8 moves. Press Reset to play again."
     expect(lab.get_by_test_id("reward-bar").last).to_have_class(re.compile("positive"))
     lab.get_by_test_id("move-left").click()
-    assert readout(lab)[2] == "The episode is over: press Reset to start again."
+    lab.get_by_test_id("move-left").click()
+    # The summary stays; the reminder is added once, not once per key press.
+    assert readout(lab)[2] == (
+        "reached the goal: +10. Total +3 in 8 moves. Press Reset to play again. "
+        "The episode is over: press Reset to start again."
+    )
     expect(lab.get_by_test_id("reward-bar")).to_have_count(8)
     lab.get_by_test_id("reset").click()
     assert readout(lab) == ("0", "0", "Start moving the robot.")
@@ -146,7 +151,7 @@ def test_a_design_is_saved_reloaded_and_played(lab: Page) -> None:
     lab.locator("#design-play").click()
     for move in ["right"] * 3 + ["down"] * 2:
         lab.get_by_test_id(f"move-{move}").click()
-    assert readout(lab)[:2] == ("20", "16")
+    assert readout(lab)[:2] == ("+20", "+16")
 
 
 def test_the_designer_works_from_the_keyboard(lab: Page) -> None:
@@ -230,3 +235,227 @@ def test_a_stored_attempt_survives_a_server_restart(page: Page, tmp_path: Path) 
     with live_server(url) as second:
         page.goto(second + "/")
         expect(page.get_by_test_id("quiz-attempts")).to_contain_text("Omar: 1")
+
+
+def train(page: Page, **fields: str) -> None:
+    """Fill the trainer's fields by label, press Train and wait for the result."""
+    trainer = page.locator("#trainer")
+    for label, value in fields.items():
+        trainer.get_by_label(label, exact=True).fill(value)
+    status = page.get_by_test_id("train-status")
+    page.get_by_test_id("train-run").click()
+    expect(status).not_to_have_text("Training on the server…")
+
+
+def test_the_training_status_reads_as_sentences(lab: Page) -> None:
+    lab.locator("#trainer").get_by_label("Episodes (1–5000)").fill("1")
+    lab.get_by_test_id("train-run").click()
+    status = lab.get_by_test_id("train-status")
+    expect(status).to_have_text(
+        re.compile(
+            r"^Trained 1 episode of q-learning in [\d.]+ s \(\w+\)\. Its learned path: "
+            r"[a-z][^.]*\. Following its policy, it reached the goal in \d+% of 100 test runs\."
+        )
+    )
+    # One episode is one point on the curve: drawn as a dot.
+    expect(lab.get_by_test_id("learning-curve").locator("svg circle.dot")).to_have_count(1)
+
+
+def test_tied_best_moves_are_marked_in_the_policy_grid(lab: Page) -> None:
+    lab.locator("#trainer").get_by_label("Episodes (1–5000)").fill("1")
+    lab.get_by_test_id("train-run").click()
+    grid = lab.get_by_test_id("policy-grid")
+    # After one episode the far corner has never been tried: all four moves tie at 0.
+    corner = grid.locator("td[data-state='23']")
+    expect(corner.locator(".arrow.tie")).to_have_text("=↑→↓←")
+    expect(corner).to_contain_text("best moves tie: up or right or down or left")
+    expect(grid.locator("caption")).to_contain_text("“=” with several arrows: a tie")
+
+
+def test_retraining_stops_the_path_animation(lab: Page) -> None:
+    lab.locator("#train-map").select_option("maze")
+    lab.get_by_test_id("train-run").click()
+    expect(lab.get_by_test_id("train-status")).to_contain_text("Its learned path")
+    lab.get_by_test_id("train-animate").click()
+    expect(lab.locator("#train-path")).to_have_text(re.compile(r"^Step [0-9] of 14$"))
+    lab.locator("#train-map").select_option("line")
+    lab.get_by_test_id("train-run").click()
+    expect(lab.get_by_test_id("policy-grid").locator("tr")).to_have_count(1)
+    lab.wait_for_timeout(1000)  # three ticks of the old timer, had it kept running
+    expect(lab.locator("#train-path")).to_have_text("")
+    expect(lab.get_by_test_id("policy-grid").locator("tr")).to_have_count(1)
+    expect(lab.get_by_test_id("policy-grid").locator("td.robot")).to_have_attribute(
+        "data-state", "0"
+    )
+
+
+def test_the_schedule_decides_which_exploration_fields_apply(lab: Page) -> None:
+    trainer = lab.locator("#trainer")
+    schedule = trainer.get_by_label("Exploration schedule")
+    epsilon = trainer.locator("[name=epsilon]")
+    floor = trainer.get_by_label("ε floor")
+    tau = trainer.get_by_label("τ temperature")
+    expect(floor).to_be_hidden()
+    expect(tau).to_be_hidden()
+    schedule.select_option("linear")
+    expect(floor).to_be_enabled()
+    expect(trainer.locator("#train-epsilon-label")).to_have_text("ε at the start")
+    expect(lab.get_by_test_id("schedule-hint")).to_contain_text("to the floor over the first 80%")
+    schedule.select_option("softmax")
+    expect(epsilon).to_be_disabled()
+    expect(floor).to_be_hidden()
+    expect(tau).to_be_enabled()
+    expect(trainer.locator("#train-epsilon-label")).to_have_text("ε (not used by softmax)")
+    tau.fill("0")
+    lab.get_by_test_id("train-run").click()
+    expect(lab.locator("#err-temperature")).to_contain_text("temperature")
+    expect(tau).to_have_attribute("aria-invalid", "true")
+    tau.fill("0.5")
+    lab.get_by_test_id("train-run").click()
+    expect(lab.get_by_test_id("train-status")).to_contain_text("Trained 500 episodes")
+    schedule.select_option("random")
+    expect(epsilon).to_be_disabled()
+    expect(tau).to_be_hidden()
+
+
+def test_a_played_design_can_be_picked_again(lab: Page) -> None:
+    lab.locator("#design-rows").fill("3")
+    lab.locator("#design-cols").fill("4")
+    lab.locator("#design-resize").click()
+    lab.locator("#design-name").fill("corridor")
+    expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 3 × 4")
+    lab.locator("#design-play").click()
+    picker = lab.get_by_test_id("map-picker")
+    expect(picker.locator("option:checked")).to_have_text("corridor (your design)")
+    picker.select_option("chapter")
+    expect(lab.locator("[data-testid=grid] tr")).to_have_count(5)
+    picker.select_option(label="corridor (your design)")
+    expect(lab.locator("[data-testid=grid] tr")).to_have_count(3)
+    lab.get_by_test_id("move-right").click()
+    assert readout(lab) == ("-1", "-1", "moved right: -1")
+
+
+def test_the_trainer_keeps_the_design_and_trains_on_its_current_state(lab: Page) -> None:
+    lab.locator("#design-rows").fill("3")
+    lab.locator("#design-cols").fill("4")
+    lab.locator("#design-resize").click()
+    lab.get_by_label("Reach goal").fill("20")
+    expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 3 × 4")
+    lab.locator("#design-train").click()
+    picker = lab.locator("#train-map")
+    picker.select_option("chapter")
+    picker.select_option("design")
+    lab.get_by_label("Reach goal").fill("50")  # an edit after "Train on it"
+    expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 3 × 4")
+    lab.get_by_test_id("train-run").click()
+    expect(lab.get_by_test_id("train-compare")).to_contain_text("Trained robot: +46 in 5 moves")
+    expect(lab.get_by_test_id("policy-grid").locator("tr")).to_have_count(3)
+
+
+def test_copying_a_map_keeps_its_rules(lab: Page) -> None:
+    designer = lab.locator("#designer")
+    designer.locator("#design-from").select_option("cliff")
+    designer.locator("#design-copy").click()
+    expect(designer.get_by_label("Enter danger")).to_have_value("-100")
+    expect(designer.locator("[name=danger_mode]")).to_have_value("restart")
+    expect(designer.get_by_label("Time limit in moves (1–1000)")).to_have_value("1000")
+    expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 4 × 12")
+    designer.locator("#design-play").click()
+    expect(lab.locator("#sim-rules")).to_have_text(
+        "Rewards: goal -1, normal move -1, wall or edge -1, danger -100 (then the robot goes "
+        "back to the start). Time limit: 1000 moves, then the episode stops."
+    )
+    lab.get_by_test_id("move-right").click()  # off the cliff
+    assert readout(lab) == ("-100", "-100", "entered danger: -100")
+    expect(lab.locator("[data-testid=grid] td.robot")).to_have_attribute("data-state", "36")
+
+    designer.locator("#design-from").select_option("slippery")
+    designer.locator("#design-copy").click()
+    expect(designer.get_by_label("Slip chance (0 to 0.99)")).to_have_value("0.6667")
+    expect(designer.locator("[name=danger_mode]")).to_have_value("end")
+    expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 4 × 4")
+    designer.locator("#design-play").click()
+    expect(lab.locator("#sim-rules")).to_contain_text("Slippery: a move goes sideways 67%")
+
+    designer.locator("#design-from").select_option("two-goals")
+    designer.locator("#design-copy").click()
+    expect(designer.get_by_label("Reach small goal ⭐")).to_have_value("2")
+    designer.get_by_label("⭐ Small goal").check()
+    lab.get_by_role("gridcell", name="Row 1, column 1: empty").click()
+    expect(lab.get_by_role("gridcell", name="Row 1, column 1: small goal")).to_have_text("⭐")
+    expect(lab.locator("#design-text")).to_have_value(re.compile(r"^g \. \. "))
+
+
+def test_a_slip_names_the_direction_the_robot_really_went(lab: Page) -> None:
+    said = lab.evaluate(
+        """async () => {
+          const { World, describe } = await import("/static/js/world.js");
+          const world = new World(await (await fetch("/api/maps/slippery")).json());
+          const right = world.actionIndex("right");
+          const out = [];
+          world.prob[0][right].forEach((p, k) => {
+            const outcome = {
+              nextState: world.next_state[0][right][k], reward: world.reward[0][right][k],
+              event: world.event[0][right][k], slipped: world.slipped[0][right][k],
+            };
+            out.push(describe(outcome, "right", world, 0));
+          });
+          return out.sort();
+        }"""
+    )
+    # From the start (top left), "right" goes right, or slips down (ice) or up (the edge).
+    assert said == [
+        "moved right: 0",
+        "slipped (you asked for right) and hit the wall: 0",
+        "slipped (you asked for right) and moved down: 0",
+    ]
+
+
+def test_a_line_map_shows_only_left_and_right_and_its_time_limit(lab: Page) -> None:
+    lab.get_by_test_id("map-picker").select_option("line")
+    expect(lab.get_by_test_id("move-up")).to_be_hidden()
+    expect(lab.get_by_test_id("move-down")).to_be_hidden()
+    expect(lab.get_by_test_id("move-right")).to_be_visible()
+    expect(lab.locator("#sim-rules")).to_contain_text("Time limit: ")
+    lab.get_by_test_id("map-picker").select_option("chapter")
+    expect(lab.get_by_test_id("move-up")).to_be_visible()
+
+
+def test_a_phone_keeps_its_place_and_fits_the_cliff(lab: Page) -> None:
+    lab.set_viewport_size({"width": 390, "height": 800})
+    # Scroll anchoring off: any scrolling left is the page's own doing.
+    lab.evaluate("document.documentElement.style.overflowAnchor = 'none'")
+    lab.get_by_test_id("grid").evaluate(
+        "g => { g.scrollIntoView({ block: 'start', behavior: 'instant' });"
+        " g.focus({ preventScroll: true }); }"
+    )
+    before = lab.evaluate("window.scrollY")
+    assert before > 0
+    for move in ["ArrowRight", "ArrowLeft"] * 7:  # keys: no click scrolls the page for us
+        lab.keyboard.press(move)
+    expect(lab.get_by_test_id("reward-bar")).to_have_count(14)
+    lab.wait_for_timeout(500)
+    assert lab.evaluate("window.scrollY") == before
+    graph = lab.get_by_test_id("reward-graph")
+    assert graph.evaluate("g => g.scrollLeft + g.clientWidth >= g.scrollWidth - 1")
+    lab.get_by_test_id("map-picker").select_option("cliff")
+    expect(lab.locator("[data-testid=grid] tr")).to_have_count(4)
+    goal = lab.locator("[data-testid=grid] td.kind-goal")
+    box = goal.bounding_box()
+    assert box is not None and box["x"] + box["width"] <= 390
+    assert lab.evaluate("document.documentElement.scrollWidth") <= 390
+
+
+def test_a_32_by_32_design_stays_inside_its_panel(lab: Page) -> None:
+    lab.set_viewport_size({"width": 1280, "height": 900})
+    lab.locator("#design-rows").fill("32")
+    lab.locator("#design-cols").fill("32")
+    lab.locator("#design-resize").click()
+    expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 32 × 32")
+    panel = lab.locator("#designer").bounding_box()
+    assert panel is not None
+    for part in ["#design-grid", "#design-text"]:
+        box = lab.locator(part).bounding_box()
+        assert box is not None and box["x"] + box["width"] <= panel["x"] + panel["width"], part
+    assert lab.locator("#design-text").get_attribute("wrap") == "off"
+    assert lab.evaluate("document.documentElement.scrollWidth") <= 1280

@@ -164,6 +164,9 @@ class TrainOut(BaseModel):
     v: list[float]
     """``max_a Q(s, a)``, 0 where nothing is decided (goal and wall cells)."""
     policy: list[int | None]
+    """The first best action per state (null on goal and wall cells)."""
+    best_actions: list[list[int]]
+    """Every action tied for best per state (empty on goal and wall cells)."""
     returns: list[float]
     lengths: list[int]
     epsilons: list[float]

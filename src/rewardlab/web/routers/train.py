@@ -9,6 +9,7 @@ import numpy as np
 from fastapi import APIRouter
 
 from rewardlab.errors import ConfigError
+from rewardlab.planning.result import optimal_action_mask
 from rewardlab.web import worlds
 from rewardlab.web.errors import refusals
 from rewardlab.web.limits import MAX_ENV_STEPS
@@ -60,6 +61,12 @@ def train(spec: TrainIn) -> dict[str, Any]:
     mdp = world.mdp()
     v = result.q.max(axis=1)
     v[mdp.terminal_mask] = 0.0
+    # Every action tied for best: the walk and the evaluation pick among these at random.
+    best = optimal_action_mask(result.q)
+    best_actions = [
+        [] if mdp.terminal_mask[state] else np.flatnonzero(best[state]).tolist()
+        for state in range(mdp.n_states)
+    ]
     evaluation = result.evaluate(episodes=100, seed=spec.seed)
     rollout = result.path
     assert rollout is not None, "every web world has a model, so training gives a path"
@@ -73,6 +80,7 @@ def train(spec: TrainIn) -> dict[str, Any]:
             "q": result.q.tolist(),
             "v": v.tolist(),
             "policy": result.policy,
+            "best_actions": best_actions,
             "returns": result.returns.tolist(),
             "lengths": result.lengths.tolist(),
             "epsilons": result.epsilons.tolist(),

@@ -48,6 +48,10 @@ export function drawCurve(box, returns) {
   const path = (values) => values.map((value, index) => `${index ? "L" : "M"}${x(index).toFixed(1)},${y(value).toFixed(1)}`).join("");
   svg.append(element("path", { d: path(returns), class: "raw" }));
   svg.append(element("path", { d: path(smooth), class: "smooth" }));
+  // A single episode is a point, which a path does not draw: mark it with a dot.
+  if (returns.length === 1) {
+    svg.append(element("circle", { cx: x(0), cy: y(returns[0]), r: 5, class: "dot" }));
+  }
   svg.append(element("text", { x: (width + pad.left) / 2, y: height - 8, "text-anchor": "middle", class: "axis" }, `episode (1 to ${returns.length})`));
   svg.append(element("text", { x: 14, y: height / 2, transform: `rotate(-90 14 ${height / 2})`, "text-anchor": "middle", class: "axis" }, "return"));
   const legend = document.createElement("p");

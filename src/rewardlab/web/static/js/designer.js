@@ -4,7 +4,10 @@ import { ApiError, api } from "./api.js";
 import { CELL } from "./world.js";
 import { kindClass } from "./gridview.js";
 
-const REWARDS = ["goal", "step", "wall", "danger"];
+const REWARDS = ["goal", "step", "wall", "danger", "small_goal"];
+/** The rule controls: the API's field name → the form input's name. */
+const RULES = { danger: "danger_mode", slip: "slip", max_steps: "max_steps" };
+const DEFAULT_RULES = { danger: "continue", slip: 0, max_steps: 100 };
 const MOVES = { ArrowUp: [-1, 0], ArrowDown: [1, 0], ArrowLeft: [0, -1], ArrowRight: [0, 1] };
 
 export class Designer {
@@ -24,10 +27,11 @@ export class Designer {
     root.querySelector("#design-save").addEventListener("click", () => this.save());
     root.querySelector("#design-load").addEventListener("click", () => this.load(this.saved.value));
     root.querySelector("#design-play").addEventListener("click", () => this.compiled && this.onPlay(this.compiled));
-    root.querySelector("#design-train").addEventListener("click", () => this.compiled && this.onTrain(this.design()));
+    // The trainer gets a way to read the design, not a copy: it trains on the design as it is then.
+    root.querySelector("#design-train").addEventListener("click", () => this.compiled && this.onTrain(() => this.design()));
     this.text.addEventListener("input", () => this.fromText());
-    for (const input of root.querySelectorAll("#design-rewards input")) {
-      input.addEventListener("input", () => this.check());
+    for (const input of root.querySelectorAll("#design-rewards input, #design-rules input, #design-rules select")) {
+      input.addEventListener(input.tagName === "SELECT" ? "change" : "input", () => this.check());
     }
     this.gridBox.addEventListener("click", (event) => {
       const cell = event.target.closest("[data-row]");
@@ -65,13 +69,30 @@ export class Designer {
   async copy(name) {
     const tables = await api(`/api/maps/${encodeURIComponent(name)}`);
     this.setRewards(tables.rewards);
+    this.setRules(tables);
     this.cells = tables.rows.map((row) => [...row]);
     this.root.querySelector("#design-name").value = `my ${name}`;
     this.changed();
   }
 
   setRewards(rewards) {
-    for (const name of REWARDS) this.root.querySelector(`#design-rewards [name=${name}]`).value = rewards[name];
+    for (const name of REWARDS) {
+      if (rewards[name] !== undefined) this.root.querySelector(`#design-rewards [name=${name}]`).value = rewards[name];
+    }
+  }
+
+  /** Danger mode, slip and time limit, from a map's tables (missing ones: the defaults). */
+  setRules(rules) {
+    for (const [field, input] of Object.entries(RULES)) {
+      const value = rules[field] ?? DEFAULT_RULES[field];
+      this.root.querySelector(`#design-rules [name=${input}]`).value = field === "slip" ? +value.toFixed(4) : value;
+    }
+  }
+
+  rules() {
+    const raw = (input) => this.root.querySelector(`#design-rules [name=${input}]`).value;
+    const number = (input) => (raw(input) === "" ? null : Number(raw(input)));
+    return { danger: raw("danger_mode"), slip: number("slip"), max_steps: number("max_steps") };
   }
 
   paint(row, col) {
@@ -165,7 +186,12 @@ export class Designer {
   }
 
   design() {
-    return { name: this.root.querySelector("#design-name").value.trim() || "my grid", text: this.text.value, rewards: this.rewards() };
+    return {
+      name: this.root.querySelector("#design-name").value.trim() || "my grid",
+      text: this.text.value,
+      rewards: this.rewards(),
+      ...this.rules(),
+    };
   }
 
   check() {
@@ -188,23 +214,34 @@ export class Designer {
     }
   }
 
+  /** The input a refusal's field names: a reward entry or a rule (null for the map text). */
+  inputFor(field) {
+    if (REWARDS.includes(field)) return this.root.querySelector(`#design-rewards [name=${field}]`);
+    if (field in RULES && field !== "danger") return this.root.querySelector(`#design-rules [name=${RULES[field]}]`);
+    return null;
+  }
+
   report(ok, message, field = null) {
-    this.status.textContent = message;
     this.status.className = `status ${ok ? "ok" : "error"}`;
     for (const node of this.root.querySelectorAll("[aria-invalid]")) node.removeAttribute("aria-invalid");
     for (const node of this.root.querySelectorAll(".field-error")) node.textContent = "";
-    if (REWARDS.includes(field)) {
-      this.root.querySelector(`#design-rewards [name=${field}]`).setAttribute("aria-invalid", "true");
-      this.root.querySelector(`#err-${field}`).textContent = message;
-    } else if (!ok) {
-      this.text.setAttribute("aria-invalid", "true");
+    const input = ok ? null : this.inputFor(field);
+    if (input) {
+      // The message goes next to its field once; the status line only points there.
+      input.setAttribute("aria-invalid", "true");
+      this.root.querySelector(`#err-${input.name}`).textContent = message;
+      this.status.textContent = "✗ Not valid yet: one setting needs fixing (marked in red, with the reason beside it).";
+    } else {
+      this.status.textContent = message;
+      if (!ok) this.text.setAttribute("aria-invalid", "true");
     }
     for (const id of ["#design-play", "#design-train", "#design-save"]) this.root.querySelector(id).disabled = !ok;
   }
 
   async save() {
     try {
-      const saved = await api("/api/designs", this.design());
+      const { name, text, rewards } = this.design();
+      const saved = await api("/api/designs", { name, text, rewards });
       await this.refreshSaved(saved.id);
       this.report(true, `✓ Saved “${saved.name}”. Load it again any time from the list.`);
     } catch (error) {
@@ -224,6 +261,8 @@ export class Designer {
     const design = await api(`/api/designs/${id}`);
     this.root.querySelector("#design-name").value = design.name;
     this.setRewards(design.rewards);
+    // A saved design keeps its map and rewards only, so its rules start from the defaults.
+    this.setRules(DEFAULT_RULES);
     this.text.value = design.text.trimEnd();
     this.fromText();
   }

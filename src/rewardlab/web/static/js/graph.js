@@ -38,7 +38,8 @@ export class RewardGraph {
     bar.append(value, column, label);
     this.box.append(bar);
     this.rescale();
-    bar.scrollIntoView({ block: "nearest", inline: "end" });
+    // Scroll the graph's own box to the newest bar; scrolling the page would move it on phones.
+    this.box.scrollLeft = this.box.scrollWidth;
   }
 
   rescale() {

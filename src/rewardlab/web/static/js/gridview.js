@@ -5,10 +5,11 @@ import { ARROWS, CELL, ROBOT, plain } from "./world.js";
 /**
  * Render `world` into `box`.
  * options.robot: state of the robot; options.values: a number per state (heatmap);
- * options.policy: an action index per state (arrows); options.trail: states visited.
+ * options.policy: an action index per state (arrows); options.trail: states visited;
+ * options.ties: per state, every action tied for best (several: all their arrows and "=").
  */
 export function drawGrid(box, world, options = {}) {
-  const { robot = null, values = null, policy = null, trail = null, caption = "" } = options;
+  const { robot = null, values = null, policy = null, trail = null, ties = null, caption = "" } = options;
   const table = document.createElement("table");
   table.className = "world";
   table.style.setProperty("--cols", world.n_cols);
@@ -42,13 +43,14 @@ export function drawGrid(box, world, options = {}) {
       label.textContent = state === robot ? "robot" : (kind === "." ? "" : CELL[kind].word);
       td.append(label);
       if (policy && policy[state] !== null && policy[state] !== undefined) {
-        const name = world.action_names[policy[state]];
+        const tied = ties && ties[state].length > 1 ? ties[state] : [policy[state]];
+        const names = tied.map((action) => world.action_names[action]);
         const arrow = document.createElement("span");
-        arrow.className = "arrow";
+        arrow.className = tied.length > 1 ? "arrow tie" : "arrow";
         arrow.setAttribute("aria-hidden", "true");
-        arrow.textContent = ARROWS[name] ?? name;
+        arrow.textContent = (tied.length > 1 ? "=" : "") + names.map((name) => ARROWS[name] ?? name).join("");
         td.append(arrow);
-        words.push(`best move ${name}`);
+        words.push(tied.length > 1 ? `best moves tie: ${names.join(" or ")}` : `best move ${names[0]}`);
       }
       if (values && !world.blocked[state]) {
         const number = document.createElement("span");

@@ -16,12 +16,12 @@ async function start() {
   }
   const designer = new Designer(document.querySelector("#designer"), {
     play: (tables) => {
-      simulator.use(tables);
+      simulator.use(tables, true);
       document.querySelector("#s8-9").scrollIntoView();
       simulator.gridBox.focus();
     },
-    train: (design) => {
-      trainer.useDesign(design);
+    train: (designSource) => {
+      trainer.useDesign(designSource);
       document.querySelector("#trainer").scrollIntoView();
     },
   });

@@ -4,8 +4,9 @@ import { api } from "./api.js";
 import { drawGrid } from "./gridview.js";
 import { RewardGraph } from "./graph.js";
 import { recordManual } from "./state.js";
-import { World, describe, plain, signed } from "./world.js";
+import { World, describe, signed } from "./world.js";
 
+const DESIGN = "design";
 const KEYS = { ArrowUp: "up", ArrowDown: "down", ArrowLeft: "left", ArrowRight: "right" };
 
 export class Simulator {
@@ -25,7 +26,12 @@ export class Simulator {
     }
     root.querySelector("[data-testid=reset]").addEventListener("click", () => this.reset());
     root.addEventListener("keydown", (event) => this.onKey(event));
-    this.picker.addEventListener("change", () => this.loadBuiltin(this.picker.value));
+    this.designTables = null;
+    this.picker.addEventListener("change", () => {
+      // A design has no built-in name to fetch: replay the tables the designer compiled.
+      if (this.picker.value === DESIGN && this.designTables) this.use(this.designTables, true);
+      else this.loadBuiltin(this.picker.value);
+    });
   }
 
   onKey(event) {
@@ -40,22 +46,26 @@ export class Simulator {
     this.use(await api(`/api/maps/${encodeURIComponent(name)}`));
   }
 
-  /** Play a world from its tables (a built-in map or a compiled design). */
-  use(tables) {
+  /** Play a world from its tables: a built-in map, or (`designed`) a compiled design. */
+  use(tables, designed = false) {
     this.world = new World(tables);
-    if (![...this.picker.options].some((option) => option.value === tables.name)) {
-      this.picker.querySelector("option[data-design]")?.remove();
-      const option = new Option(`${tables.name} (your design)`, tables.name);
-      option.dataset.design = "yes";
-      this.picker.append(option);
+    this.designed = designed;
+    if (designed) {
+      this.designTables = tables;
+      let option = this.picker.querySelector(`option[value="${DESIGN}"]`);
+      if (!option) {
+        option = new Option("", DESIGN);
+        this.picker.append(option);
+      }
+      option.textContent = `${tables.name} (your design)`;
     }
-    this.picker.value = tables.name;
+    this.picker.value = designed ? DESIGN : tables.name;
     this.summary.textContent = tables.summary;
-    const r = tables.rewards;
-    const danger = { continue: "the robot carries on", end: "the episode ends", restart: "back to the start" }[tables.danger];
-    this.rules.textContent = `Rewards: goal ${signed(r.goal)}, normal move ${signed(r.step)}, wall or edge ${signed(r.wall)}, danger ${signed(r.danger)}`
-      + (danger ? ` (then ${danger})` : "")
-      + (tables.slip > 0 ? `. Slippery: a move goes sideways ${Math.round(tables.slip * 100)}% of the time.` : ".");
+    this.rules.textContent = rulesLine(tables);
+    // A 1-D line has only left and right: hide the moves it does not have.
+    for (const button of this.root.querySelectorAll("[data-move]")) {
+      button.hidden = this.world.actionIndex(button.dataset.move) < 0;
+    }
     this.reset();
   }
 
@@ -80,7 +90,9 @@ export class Simulator {
   move(name) {
     if (!this.world) return;
     if (this.finished) {
-      this.message.textContent = "The episode is over: press Reset to start again.";
+      // Keep the episode's summary; add the reminder once.
+      const reminder = "The episode is over: press Reset to start again.";
+      if (!this.message.textContent.endsWith(reminder)) this.message.textContent += ` ${reminder}`;
       return;
     }
     const action = this.world.actionIndex(name);
@@ -88,20 +100,22 @@ export class Simulator {
       this.message.textContent = `This map only moves ${this.world.action_names.join(" and ")}.`;
       return;
     }
+    const from = this.state;
     const outcome = this.world.step(this.state, action);
     this.state = outcome.nextState;
     this.count += 1;
     this.totalReward += outcome.reward;
     this.trail.push(this.state);
-    this.current.textContent = plain(outcome.reward);
-    this.total.textContent = plain(this.totalReward);
+    this.current.textContent = signed(outcome.reward);
+    this.total.textContent = signed(this.totalReward);
     this.moves.textContent = `${this.count}`;
     this.graph.add(this.count, outcome.reward, `${name}, ${outcome.event}`);
-    let text = describe(outcome, name);
+    let text = describe(outcome, name, this.world, from);
     if (outcome.terminated) {
       this.finished = true;
       text += `. Total ${signed(this.totalReward)} in ${this.count} moves. Press Reset to play again.`;
-      recordManual(this.world.name, this.totalReward);
+      // A design may share a built-in map's name; only built-in maps are compared with the trainer.
+      recordManual(this.designed ? `${DESIGN}:${this.world.name}` : this.world.name, this.totalReward);
     } else if (this.count >= this.world.max_steps) {
       this.finished = true;
       text += `. Out of time after ${this.count} moves: press Reset.`;
@@ -109,4 +123,20 @@ export class Simulator {
     this.message.textContent = text;
     this.draw();
   }
+}
+
+/** The map's rules in one line: every reward, what danger does, slip and the time limit. */
+export function rulesLine(tables) {
+  const r = tables.rewards;
+  const hasSmallGoal = tables.rows.some((row) => row.includes("g"));
+  const danger = { continue: "the robot carries on", end: "the episode ends", restart: "the robot goes back to the start" }[tables.danger];
+  const parts = [
+    `Rewards: goal ${signed(r.goal)}`,
+    ...(hasSmallGoal ? [`small goal ${signed(r.small_goal)}`] : []),
+    `normal move ${signed(r.step)}`,
+    `wall or edge ${signed(r.wall)}`,
+    `danger ${signed(r.danger)}${danger ? ` (then ${danger})` : ""}`,
+  ];
+  const slip = tables.slip > 0 ? ` Slippery: a move goes sideways ${Math.round(tables.slip * 100)}% of the time.` : "";
+  return `${parts.join(", ")}.${slip} Time limit: ${tables.max_steps} moves, then the episode stops.`;
 }

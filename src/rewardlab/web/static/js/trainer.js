@@ -6,7 +6,36 @@ import { drawGrid } from "./gridview.js";
 import { events, manualBest } from "./state.js";
 import { World, plain, signed } from "./world.js";
 
-const NUMBER_FIELDS = ["alpha", "gamma", "epsilon", "episodes", "seed"];
+const NUMBER_FIELDS = ["alpha", "gamma", "epsilon", "epsilon_min", "temperature", "episodes", "seed"];
+
+/** What each exploration schedule does, and which of the ε, floor and τ fields it reads. */
+const SCHEDULES = {
+  constant: {
+    epsilon: "ε exploration",
+    hint: "Constant ε: on every move the robot tries a random action with probability ε and otherwise takes its best-known one, from the first episode to the last.",
+  },
+  linear: {
+    epsilon: "ε at the start",
+    hint: "Linear decay: ε starts at its start value and falls in a straight line to the floor over the first 80% of the episodes, then stays at the floor. Lots of exploring early, mostly exploiting late.",
+  },
+  exponential: {
+    epsilon: "ε at the start",
+    hint: "Exponential decay: ε shrinks by the same factor every episode, from its start value down to the floor after 80% of the episodes, then stays at the floor.",
+  },
+  random: {
+    epsilon: "ε (not used: always 1)",
+    hint: "Always random: every move is a random one (as if ε = 1), like the chapter's 8.13 example. Q-learning still learns useful values, because its update uses the best next value, not the move the robot takes next.",
+  },
+  softmax: {
+    epsilon: "ε (not used by softmax)",
+    hint: "Softmax: there is no ε. The robot picks each move with a probability that grows with its Q-value, ∝ exp(Q / τ). A high temperature τ makes the choice nearly random; a low τ almost always takes the best move.",
+  },
+};
+
+/** "1 episode", "300 episodes". */
+function count(n, word) {
+  return `${n} ${word}${n === 1 ? "" : "s"}`;
+}
 
 export class Trainer {
   constructor(root) {
@@ -15,35 +44,69 @@ export class Trainer {
     this.picker = root.querySelector("#train-map");
     this.status = root.querySelector("#train-status");
     this.results = root.querySelector("#train-results");
-    this.design = null;
+    this.schedule = this.form.querySelector("[name=schedule]");
+    /** A function returning the designer's current design, once "Train on it" was pressed. */
+    this.designSource = null;
+    this.trainedOnDesign = false;
     this.form.addEventListener("submit", (event) => {
       event.preventDefault();
       this.run();
     });
-    this.picker.addEventListener("change", () => {
-      if (this.picker.value !== "design") this.design = null;
-    });
+    this.schedule.addEventListener("change", () => this.showSchedule());
+    this.showSchedule();
     root.querySelector("#train-animate").addEventListener("click", () => this.animate());
     root.querySelector("#trace-next").addEventListener("click", () => this.showTrace(this.traceIndex + 1));
     root.querySelector("#trace-prev").addEventListener("click", () => this.showTrace(this.traceIndex - 1));
     events.addEventListener("manual", () => this.compare());
   }
 
-  /** Train on a designed map (from the designer) instead of a built-in one. */
-  useDesign(design) {
-    this.design = design;
-    this.picker.querySelector("option[value=design]")?.remove();
-    this.picker.append(new Option(`${design.name} (your design)`, "design"));
+  /** Enable, label and explain the fields the chosen schedule reads; disable the others. */
+  showSchedule() {
+    const name = this.schedule.value;
+    const info = SCHEDULES[name];
+    const epsilon = this.form.querySelector("[name=epsilon]");
+    epsilon.disabled = name === "random" || name === "softmax";
+    this.form.querySelector("#train-epsilon-label").textContent = info.epsilon;
+    for (const label of this.form.querySelectorAll("[data-for-schedule]")) {
+      const used = label.dataset.forSchedule.split(" ").includes(name);
+      label.hidden = !used;
+      label.querySelector("input").disabled = !used;
+    }
+    this.form.querySelector("#train-schedule-hint").textContent = info.hint;
+  }
+
+  /**
+   * Train on the designer's map instead of a built-in one. `source` returns the design as
+   * it is now, so a later edit in the designer is what the next run trains on.
+   */
+  useDesign(source) {
+    this.designSource = source;
+    const design = source();
+    let option = this.picker.querySelector("option[value=design]");
+    if (!option) {
+      option = new Option("", "design");
+      this.picker.append(option);
+    }
+    option.textContent = `${design.name} (your design)`;
     this.picker.value = "design";
     this.status.textContent = `Ready to train on your design “${design.name}”.`;
   }
 
-  request() {
+  /** The designer's current design when the picker is on it, else null. */
+  currentDesign() {
+    return this.picker.value === "design" && this.designSource ? this.designSource() : null;
+  }
+
+  request(design) {
     const data = new FormData(this.form);
     const body = { algo: data.get("algo"), schedule: data.get("schedule"), trace: 60 };
-    for (const name of NUMBER_FIELDS) body[name] = data.get(name) === "" ? null : Number(data.get(name));
-    if (this.design) {
-      Object.assign(body, { text: this.design.text, rewards: this.design.rewards });
+    // Disabled fields (those the schedule does not read) are not in the form data: leave them out.
+    for (const name of NUMBER_FIELDS) {
+      if (data.has(name)) body[name] = data.get(name) === "" ? null : Number(data.get(name));
+    }
+    if (design) {
+      const { name, ...world } = design;
+      Object.assign(body, world);
     } else {
       body.map = this.picker.value;
     }
@@ -53,16 +116,21 @@ export class Trainer {
   async run() {
     for (const node of this.form.querySelectorAll(".field-error")) node.textContent = "";
     for (const node of this.form.querySelectorAll("[aria-invalid]")) node.removeAttribute("aria-invalid");
-    const body = this.request();
+    clearInterval(this.timer);
+    const design = this.currentDesign();
+    const body = this.request(design);
+    if (design) this.picker.querySelector("option[value=design]").textContent = `${design.name} (your design)`;
     this.status.textContent = "Training on the server…";
     const button = this.form.querySelector("[type=submit]");
     button.disabled = true;
     try {
-      const world = this.design
-        ? await api("/api/maps/compile", { text: body.text, rewards: body.rewards, name: this.design.name })
+      const tables = design
+        ? await api("/api/maps/compile", design)
         : await api(`/api/maps/${encodeURIComponent(body.map)}`);
-      this.world = new World(world);
-      this.result = await api("/api/train", body);
+      const result = await api("/api/train", body);
+      this.world = new World(tables);
+      this.result = result;
+      this.trainedOnDesign = Boolean(design);
       this.show();
     } catch (error) {
       this.fail(error);
@@ -73,21 +141,23 @@ export class Trainer {
 
   fail(error) {
     const field = error instanceof ApiError ? error.field : null;
-    const input = field && this.form.querySelector(`[name="${field}"]`);
+    const input = field && this.form.querySelector(`[name="${field}"]:not(:disabled)`);
     if (input) {
       input.setAttribute("aria-invalid", "true");
       this.form.querySelector(`#err-${field}`).textContent = error.message;
       input.focus();
     }
-    this.status.textContent = `Not trained: ${error.message}`;
+    const where = field === "text" ? " (fix the map in the designer, 8.5)" : "";
+    this.status.textContent = `Not trained: ${error.message}${where}`;
   }
 
   show() {
+    clearInterval(this.timer);
     const result = this.result;
     const success = Math.round(result.evaluation.success_rate * 100);
     const optimal = result.optimal === null ? "" : result.optimal ? " Its greedy policy is optimal (checked against value iteration)." : " Its greedy policy is not optimal yet: try more episodes or more exploration.";
-    this.status.textContent = `Trained ${result.episodes} episodes of ${result.algo.replace("_", "-")} in ${result.seconds.toFixed(2)} s (${result.backend}). `
-      + `Following what it learned, the robot ${result.path.verdict}; it reached the goal in ${success}% of 100 test runs.${optimal}`;
+    this.status.textContent = `Trained ${count(result.episodes, "episode")} of ${result.algo.replaceAll("_", "-")} in ${result.seconds.toFixed(2)} s (${result.backend}). `
+      + `Its learned path: ${result.path.verdict}. Following its policy, it reached the goal in ${success}% of 100 test runs.${optimal}`;
     this.results.hidden = false;
     drawCurve(this.root.querySelector("#train-curve"), result.returns);
     this.drawLearned(this.world.start, []);
@@ -99,13 +169,13 @@ export class Trainer {
 
   drawLearned(robot, trail) {
     drawGrid(this.root.querySelector("#train-grid"), this.world, {
-      robot, trail, values: this.result.v, policy: this.result.policy,
-      caption: "Numbers: value V(s) = best Q-value · arrows: best move · darker: more valuable",
+      robot, trail, values: this.result.v, policy: this.result.policy, ties: this.result.best_actions,
+      caption: "Numbers: value V(s) = best Q-value · arrow: best move · “=” with several arrows: a tie, and the robot picks one of them at random · darker: more valuable",
     });
   }
 
   drawQTable() {
-    const { q, policy } = this.result;
+    const { q, best_actions: ties } = this.result;
     const names = this.world.action_names;
     const table = document.createElement("table");
     table.className = "qtable";
@@ -129,7 +199,7 @@ export class Trainer {
       row.insertCell().textContent = `(${r + 1}, ${c + 1}) ${this.world.terminal[state] ? "goal: episode ends" : ""}`;
       values.forEach((value, action) => {
         const cell = row.insertCell();
-        const best = policy[state] === action;
+        const best = ties[state].includes(action);
         cell.textContent = `${plain(value)}${best ? " ★" : ""}`;
         if (best) cell.className = "best";
       });
@@ -142,7 +212,7 @@ export class Trainer {
     const box = this.root.querySelector("#train-compare");
     const path = this.result.path;
     const robot = `Trained robot: ${signed(path.total_reward)} in ${path.steps} moves${path.reached_goal ? " (reached the goal)" : ""}.`;
-    const mine = this.design ? undefined : manualBest(this.world.name);
+    const mine = this.trainedOnDesign ? undefined : manualBest(this.world.name);
     const you = mine === undefined
       ? " You have not finished this map by hand yet: play it in the simulator (8.9) to compare."
       : ` Your best by hand on “${this.world.name}”: ${signed(mine)}. ${mine >= path.total_reward ? "You matched or beat the robot!" : "The robot did better: can you find its route?"}`;

@@ -61,14 +61,28 @@ export class World {
   }
 }
 
-/** What a move did, in the words the CLI uses too: "hit the wall: -5". */
-export function describe(outcome, moveName) {
+/** The direction from one cell to a neighbouring one, or null when they are not neighbours. */
+export function direction(world, from, to) {
+  const a = world.position(from);
+  const b = world.position(to);
+  const key = `${b.row - a.row},${b.col - a.col}`;
+  return { "-1,0": "up", "1,0": "down", "0,-1": "left", "0,1": "right" }[key] ?? null;
+}
+
+/**
+ * What a move did, in the words the CLI uses too: "hit the wall: -5". On a slip the robot
+ * asked for `moveName` but went elsewhere, so the direction named is the one it really took
+ * (from `from` to the outcome's cell), and the request is named too.
+ */
+export function describe(outcome, moveName, world = null, from = null) {
+  const went = outcome.slipped && world && from !== null ? direction(world, from, outcome.nextState) : moveName;
   const what = {
-    move: `moved ${moveName}`,
+    move: `moved ${went ?? moveName}`,
     wall: "hit the wall",
     danger: "entered danger",
     goal: "reached the goal",
     stay: "nothing happened",
   }[outcome.event];
-  return `${outcome.slipped ? "slipped and " : ""}${what}: ${signed(outcome.reward)}`;
+  const slip = outcome.slipped ? `slipped (you asked for ${moveName}) and ` : "";
+  return `${slip}${what}: ${signed(outcome.reward)}`;
 }
