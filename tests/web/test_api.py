@@ -75,7 +75,7 @@ def test_compiling_a_design_gives_the_same_tables_as_a_builtin(client: TestClien
         ("S . .\n. . .", "no goal"),
         ("S # .\n# . G", "no goal can be reached"),
         ("S . G\n. .", "row 2 has 2 cells"),
-        ("S G", "1 rows"),
+        ("S G", "1 row, but a map needs 2 to 32 rows"),
         ("S" + "." * 31 + "G\n" + "." * 33, "33 columns"),
         ("S . Q\n. . G", "found 'Q'"),
     ],
@@ -332,3 +332,50 @@ def test_training_lists_every_action_tied_for_best(client: TestClient) -> None:
     ]
     assert untouched and all(ties[state] == [UP, RIGHT, DOWN, LEFT] for state in untouched)
     assert all(policy[s] == ties[s][0] for s in range(25) if policy[s] is not None)
+
+
+@pytest.mark.parametrize(
+    ("body", "field", "message"),
+    [
+        (
+            {"alpha": 0},
+            "alpha",
+            "The learning rate α (alpha) must be a number greater than 0 and at most 1 (got 0).",
+        ),
+        (
+            {"episodes": None},
+            "episodes",
+            "The number of episodes is empty: enter a whole number from 1 to 5000.",
+        ),
+        (
+            {"rewards": {"danger": 2000}},
+            "danger",
+            "The reward for entering danger must be a number from -1000 to 1000 (got 2000).",
+        ),
+        (
+            {"danger": "explode"},
+            "danger",
+            "The danger rule must be one of continue, end or restart (got 'explode').",
+        ),
+        (
+            {"gamma": "0.5"},
+            "gamma",
+            "The discount γ (gamma) must be a number from 0 to 1, written as a number, "
+            "not the text '0.5'.",
+        ),
+    ],
+)
+def test_refusals_name_the_field_and_its_allowed_range(
+    client: TestClient, body: dict[str, object], field: str, message: str
+) -> None:
+    response = client.post("/api/train", json={"map": "chapter", **body})
+    assert response.status_code == 422
+    assert (response.json()["field"], response.json()["message"]) == (field, message)
+
+
+def test_a_map_of_one_row_is_refused_in_words(client: TestClient) -> None:
+    response = client.post("/api/maps/compile", json={"text": "S . G"})
+    assert response.status_code == 422 and response.json()["field"] == "text"
+    assert response.json()["message"] == (
+        "the map has 1 row, but a map needs 2 to 32 rows: add some (one line of text per row)"
+    )

@@ -459,3 +459,38 @@ def test_a_32_by_32_design_stays_inside_its_panel(lab: Page) -> None:
         assert box is not None and box["x"] + box["width"] <= panel["x"] + panel["width"], part
     assert lab.locator("#design-text").get_attribute("wrap") == "off"
     assert lab.evaluate("document.documentElement.scrollWidth") <= 1280
+
+
+def test_the_designer_shows_an_error_once_beside_its_field(lab: Page) -> None:
+    expect(lab.get_by_test_id("design-status")).to_contain_text("Valid")
+    lab.get_by_label("Slip chance (0 to 0.99)").fill("1")
+    expect(lab.locator("#err-slip")).to_have_text(
+        "✗ The slip chance must be a number from 0 up to, but not including, 1 (got 1)."
+    )
+    status = lab.get_by_test_id("design-status")
+    expect(status).to_have_text(
+        "✗ Not valid yet: one setting needs fixing (marked in red, with the reason beside it)."
+    )
+    expect(lab.get_by_label("Slip chance (0 to 0.99)")).to_have_attribute("aria-invalid", "true")
+
+
+def test_clearing_the_quiz_keeps_the_name_and_an_empty_attempt_is_not_saved(lab: Page) -> None:
+    questions = lab.get_by_test_id("quiz-question")
+    expect(questions).to_have_count(10)
+    lab.locator("#quiz-name").fill("Lena")
+    lab.get_by_test_id("quiz-submit").click()
+    expect(lab.locator("#quiz-summary")).to_have_text(
+        " Nothing answered yet, so nothing was saved: choose an answer for at least one "
+        "question, then submit."
+    )
+    expect(lab.get_by_test_id("quiz-attempts")).not_to_contain_text("Lena")
+    questions.first.get_by_role("radio", name="True").check()
+    lab.get_by_test_id("quiz-submit").click()
+    expect(lab.get_by_test_id("quiz-score")).to_have_text("1")
+    expect(lab.locator("#quiz-summary")).to_have_text(
+        " out of 10: 1 right (+1), 0 wrong (0), 9 blank (0)."
+    )
+    lab.locator("#quiz-clear").click()
+    expect(lab.locator("#quiz-name")).to_have_value("Lena")
+    expect(questions.first.get_by_role("radio", name="True")).not_to_be_checked()
+    expect(lab.get_by_test_id("quiz-score")).to_have_text("0")

@@ -18,6 +18,7 @@ from fastapi.routing import iter_route_contexts
 from starlette.exceptions import HTTPException
 
 from rewardlab.errors import RewardLabError
+from rewardlab.web.limits import MAX_EPISODES, MAX_TRACE
 from rewardlab.web.schemas import ErrorOut
 
 _ALLOW = {
@@ -40,6 +41,54 @@ REFUSALS: dict[int, dict[str, Any]] = {
 def refusals(*statuses: int) -> dict[int | str, dict[str, Any]]:
     """The OpenAPI ``responses`` entries for ``statuses``, to declare on an operation."""
     return {status: REFUSALS[status] for status in statuses}
+
+
+_REWARD = "a number from -1000 to 1000"
+FIELD_RULES: dict[str, tuple[str, str]] = {
+    "alpha": ("The learning rate α (alpha)", "a number greater than 0 and at most 1"),
+    "gamma": ("The discount γ (gamma)", "a number from 0 to 1"),
+    "epsilon": ("The exploration rate ε (epsilon)", "a number from 0 to 1"),
+    "epsilon_min": ("The ε floor (epsilon_min)", "a number from 0 to 1, at most the start ε"),
+    "temperature": ("The softmax temperature τ", "a number greater than 0 and at most 100"),
+    "episodes": ("The number of episodes", f"a whole number from 1 to {MAX_EPISODES}"),
+    "seed": ("The seed", "a whole number from 0 to 4294967295"),
+    "trace": ("The number of traced updates", f"a whole number from 0 to {MAX_TRACE}"),
+    "slip": ("The slip chance", "a number from 0 up to, but not including, 1"),
+    "max_steps": ("The time limit (max_steps)", "a whole number of moves from 1 to 1000"),
+    "danger": ("The danger rule", "one of continue, end or restart"),
+    "goal": ("The reward for reaching the goal", _REWARD),
+    "step": ("The reward for a normal move", _REWARD),
+    "wall": ("The reward for hitting a wall", _REWARD),
+    "small_goal": ("The reward for reaching the small goal", _REWARD),
+}
+"""Per request field: how the page names it, and what it accepts (the schemas' limits)."""
+_REWARD_DANGER = ("The reward for entering danger", _REWARD)
+
+
+def teaching_message(problem: dict[str, Any]) -> str | None:
+    """A sentence naming the field and its allowed range, or None for fields it does not know.
+
+    ``{"loc": ("body", "alpha"), "type": "greater_than", "input": 0}`` becomes
+    "The learning rate α (alpha) must be a number greater than 0 and at most 1 (got 0)."
+    """
+    loc = problem.get("loc", ())
+    field = _field(loc)
+    rule = (
+        _REWARD_DANGER if field == "danger" and "rewards" in loc else FIELD_RULES.get(field or "")
+    )
+    if rule is None:
+        return None
+    what, allowed = rule
+    kind = problem.get("type", "")
+    if kind == "missing":
+        return f"{what} is missing: give {allowed}."
+    value = problem.get("input")
+    if value is None or value == "":
+        return f"{what} is empty: enter {allowed}."
+    shown = repr(value) if isinstance(value, str) else str(value).lower()
+    if kind in {"float_type", "int_type", "int_from_float", "bool_type"} and isinstance(value, str):
+        return f"{what} must be {allowed}, written as a number, not the text {shown}."
+    return f"{what} must be {allowed} (got {shown[:40]})."
 
 
 def _field(loc: Sequence[Any]) -> str | None:
@@ -97,8 +146,10 @@ async def _invalid_request(request: Request, error: Exception) -> JSONResponse:
     field = _field(first.get("loc", ()))
     if first.get("type") == "json_invalid":
         return _refusal(400, "body", "the request body is not valid JSON", _jsonable(problems))
-    where = f"{field}: " if field else ""
-    return _refusal(422, field, f"{where}{first['msg']}", _jsonable(problems))
+    message = teaching_message(dict(first))
+    if message is None:
+        message = f"{field}: {first['msg']}" if field else str(first["msg"])
+    return _refusal(422, field, message, _jsonable(problems))
 
 
 async def _lab_error(request: Request, error: Exception) -> JSONResponse:

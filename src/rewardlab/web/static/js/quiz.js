@@ -13,7 +13,9 @@ export class Quiz {
       event.preventDefault();
       this.submit();
     });
-    form.addEventListener("reset", () => {
+    // Clearing unticks the answers but keeps the learner's name (a form reset would wipe it).
+    form.querySelector("#quiz-clear").addEventListener("click", () => {
+      for (const input of this.list.querySelectorAll("input:checked")) input.checked = false;
       for (const item of this.list.querySelectorAll(".feedback")) item.replaceChildren();
       for (const item of this.list.children) item.className = "question";
       this.score.textContent = "0";
@@ -60,11 +62,16 @@ export class Quiz {
       answers[question.id] = chosen ? Number(chosen.value) : null;
     }
     const name = this.form.querySelector("#quiz-name").value.trim();
+    if (Object.values(answers).every((answer) => answer === null)) {
+      this.score.textContent = "0";
+      this.summary.textContent = " Nothing answered yet, so nothing was saved: choose an answer for at least one question, then submit.";
+      return;
+    }
     try {
       const result = await api("/api/quiz/grade", { answers, name });
       this.score.textContent = `${result.score}`;
       this.summary.textContent = ` out of ${result.max_score}: ${result.correct} right (+${result.correct}), `
-        + `${result.wrong} wrong (−${result.wrong * 0.5}), ${result.blank} blank (0).`;
+        + `${result.wrong} wrong (${result.wrong ? `−${result.wrong * 0.5}` : "0"}), ${result.blank} blank (0).`;
       for (const item of result.feedback) this.showFeedback(item);
       await this.showAttempts();
     } catch (error) {

@@ -146,6 +146,9 @@ export class Trainer {
       input.setAttribute("aria-invalid", "true");
       this.form.querySelector(`#err-${field}`).textContent = error.message;
       input.focus();
+      // The reason is shown once, next to its field.
+      this.status.textContent = "Not trained: one setting needs fixing (marked in red, with the reason beside it).";
+      return;
     }
     const where = field === "text" ? " (fix the map in the designer, 8.5)" : "";
     this.status.textContent = `Not trained: ${error.message}${where}`;
