@@ -30,8 +30,13 @@ def test_each_layout_error_names_the_problem(text: str, message: str) -> None:
 
 
 def test_size_limits_name_the_side_and_the_range() -> None:
-    with pytest.raises(LayoutError, match="the map has 3 columns; allowed are 1 to 2 columns"):
+    with pytest.raises(
+        LayoutError,
+        match=r"the map has 3 columns, but a map needs 1 to 2 columns: remove some \(one symbol",
+    ):
         parse_layout("S . G", max_side=2)
+    with pytest.raises(LayoutError, match=r"the map has 1 row, but a map needs 2 to 9 rows: add"):
+        parse_layout("S . G", min_side=2, max_side=9)
 
 
 def test_spaces_between_cells_are_ignored() -> None:

@@ -63,8 +63,9 @@ class TDConfig:
             unit_interval(getattr(self, name), name)
         if self.epsilon_min > self.epsilon and self.schedule in ("linear", "exponential"):
             raise ConfigError(
-                f"epsilon_min ({self.epsilon_min}) must not exceed epsilon ({self.epsilon}) "
-                "for a decaying schedule",
+                f"epsilon_min ({self.epsilon_min}) is above epsilon ({self.epsilon}), but a "
+                f"{self.schedule} schedule falls from epsilon down to epsilon_min: lower "
+                "epsilon_min or raise epsilon",
                 field="epsilon_min",
             )
         if self.schedule not in SCHEDULES:

@@ -137,8 +137,14 @@ def parse_layout(text: str, *, max_side: int = MAX_SIDE, min_side: int = 1) -> L
             )
     for side, size in (("rows", len(rows)), ("columns", width)):
         if not min_side <= size <= max_side:
+            one = side[:-1] if size == 1 else side
+            fix = "add" if size < min_side else "remove"
+            how = (
+                "one line of text per row" if side == "rows" else "one symbol per cell in every row"
+            )
             raise LayoutError(
-                f"the map has {size} {side}; allowed are {min_side} to {max_side} {side}"
+                f"the map has {size} {one}, but a map needs {min_side} to {max_side} {side}: "
+                f"{fix} some ({how})"
             )
     starts = [
         (r, c) for r, line in enumerate(rows, 1) for c, ch in enumerate(line, 1) if ch == START

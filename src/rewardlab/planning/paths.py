@@ -50,9 +50,9 @@ class Rollout:
             text = f"the episode ended after {_steps(self.steps)} without reaching the goal"
         elif self.loop and self.stochastic:
             return (
-                f"moving only as intended the walk comes back to state {self.states[-1]} after "
-                f"{_steps(self.steps)}: on a slippery map the best policy can count on slipping, "
-                "so judge it by its success rate"
+                f"if every move went where it was aimed, the walk would be back at state "
+                f"{self.states[-1]} after {_steps(self.steps)}; on a slippery map a good policy "
+                "can count on slipping, so judge it by its success rate"
             )
         elif self.loop:
             why = (

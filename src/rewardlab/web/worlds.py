@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import re
 from typing import Any
 
 import numpy as np
@@ -32,26 +31,11 @@ def designed(text: str, rewards: RewardsIn | None, **rules: Any) -> GridWorld:
     try:
         layout = parse_layout(text, min_side=MIN_SIDE, max_side=MAX_SIDE)
     except LayoutError as error:
-        raise LayoutError(_size_message(str(error)), field="text") from None
+        raise LayoutError(str(error), field="text") from None
     table = Rewards(**rewards.model_dump()) if rewards is not None else Rewards()
     return GridWorld(
         layout=layout, rewards=table, **{k: v for k, v in rules.items() if v is not None}
     )
-
-
-_SIZE = re.compile(r"the map has (\d+) (rows|columns); allowed are (\d+) to (\d+) \2")
-
-
-def _size_message(message: str) -> str:
-    """The parser's size refusal as a sentence: "the map has 1 row, but a map needs 2 to 32 …"."""
-    found = _SIZE.fullmatch(message)
-    if found is None:
-        return message
-    size, side, low, high = int(found[1]), found[2], found[3], found[4]
-    one = side[:-1] if size == 1 else side
-    fix = "add" if size < int(low) else "remove"
-    how = "one line of text per row" if side == "rows" else "one symbol per cell in every row"
-    return f"the map has {size} {one}, but a map needs {low} to {high} {side}: {fix} some ({how})"
 
 
 def world_from(spec: WorldIn) -> World:
