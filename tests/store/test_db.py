@@ -7,9 +7,19 @@ from datetime import UTC
 from pathlib import Path
 
 import pytest
-from sqlalchemy import MetaData, create_engine
+from sqlalchemy import (
+    JSON,
+    Column,
+    DateTime,
+    Integer,
+    MetaData,
+    String,
+    Table,
+    Text,
+    create_engine,
+)
 
-from rewardlab.store import Store, default_database_url
+from rewardlab.store import Store, StoreSchemaError, default_database_url
 
 POSTGRES_URL = os.environ.get("REWARDLAB_TEST_POSTGRES_URL")
 """Set by scripts/test.sh, which starts a local PostgreSQL (scripts/postgres.sh)."""
@@ -62,6 +72,41 @@ def test_saving_a_design_under_the_same_name_replaces_it(url: str) -> None:
     assert loaded is not None
     assert (loaded.text, loaded.rewards) == ("S # G\n. . .\n", {"goal": 5.0})
     assert store.design(9999) is None
+
+
+def test_a_designs_rules_survive_reopening_the_database(url: str) -> None:
+    first = Store(url)
+    rules = {"danger": "restart", "slip": 0.2, "max_steps": 50}
+    saved = first.save_design("cliff walk", "S X G\n", {"danger": -100.0}, rules)
+    plain = first.save_design("plain", "S G\n", {})
+    first.close()
+    again = Store(url)
+    loaded = again.design(saved.id)
+    assert loaded is not None and loaded.rules == rules == saved.rules
+    assert [d.rules for d in again.designs()] == [rules, {}]
+    assert plain.rules == {}
+    again.save_design("cliff walk", "S X G\n", {}, {"danger": "end"})
+    assert [d.rules for d in again.designs()] == [{"danger": "end"}, {}]
+    again.close()
+
+
+def test_a_database_from_before_design_rules_is_refused_in_words(url: str) -> None:
+    # The designs table as the previous version created it: no rules column.
+    old = MetaData()
+    Table(
+        "designs",
+        old,
+        Column("id", Integer, primary_key=True),
+        Column("name", String(80), unique=True),
+        Column("text", Text),
+        Column("rewards", JSON),
+        Column("created_at", DateTime(timezone=True)),
+    )
+    engine = create_engine(url)
+    old.create_all(engine)
+    engine.dispose()
+    with pytest.raises(StoreSchemaError, match=r"earlier rewardlab.*designs table has no rules"):
+        Store(url)
 
 
 def test_the_default_url_follows_the_environment(

@@ -209,6 +209,35 @@ def test_designs_are_saved_normalised_and_reloaded(client: TestClient) -> None:
     assert client.get("/api/designs/999").status_code == 404
 
 
+def test_a_designs_rules_are_saved_and_come_back(client: TestClient) -> None:
+    rules = {"danger": "restart", "slip": 0.2, "max_steps": 50}
+    body = {"name": "cliff", "text": "S X G\n. . .", **rules}
+    saved = client.post("/api/designs", json=body).json()
+    assert {key: saved[key] for key in rules} == rules
+    loaded = client.get(f"/api/designs/{saved['id']}").json()
+    assert {key: loaded[key] for key in rules} == rules
+    [listed] = client.get("/api/designs").json()["designs"]
+    assert {key: listed[key] for key in rules} == rules
+
+
+def test_a_design_saved_without_rules_gets_the_defaults(client: TestClient) -> None:
+    saved = client.post("/api/designs", json={"name": "plain", "text": "S .\n. G"}).json()
+    loaded = client.get(f"/api/designs/{saved['id']}").json()
+    assert (loaded["danger"], loaded["slip"], loaded["max_steps"]) == ("continue", 0.0, 100)
+
+
+@pytest.mark.parametrize(
+    ("rule", "value"),
+    [("danger", "explode"), ("slip", 1.0), ("slip", -0.1), ("max_steps", 0), ("max_steps", 1001)],
+)
+def test_a_design_with_a_bad_rule_is_refused_naming_it(
+    client: TestClient, rule: str, value: object
+) -> None:
+    response = client.post("/api/designs", json={"name": "bad", "text": "S .\n. G", rule: value})
+    assert response.status_code == 422 and response.json()["field"] == rule
+    assert client.get("/api/designs").json()["designs"] == []
+
+
 def test_an_invalid_design_is_not_saved(client: TestClient) -> None:
     response = client.post("/api/designs", json={"name": "bad", "text": "S . .\n. . ."})
     assert response.status_code == 422 and response.json()["field"] == "text"

@@ -8,7 +8,8 @@ from rewardlab.store.db import (
     Design,
     QuizAttempt,
     Store,
+    StoreSchemaError,
     default_database_url,
 )
 
-__all__ = ["Design", "QuizAttempt", "Store", "default_database_url"]
+__all__ = ["Design", "QuizAttempt", "Store", "StoreSchemaError", "default_database_url"]

@@ -8,14 +8,30 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from sqlalchemy import JSON, DateTime, Float, Integer, String, Text, create_engine, select
+from sqlalchemy import (
+    JSON,
+    DateTime,
+    Float,
+    Integer,
+    String,
+    Text,
+    create_engine,
+    inspect,
+    select,
+)
 from sqlalchemy.engine import Engine
 from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column
+
+from rewardlab.errors import RewardLabError
 
 DATABASE_URL_VARIABLE = "REWARDLAB_DATABASE_URL"
 DATA_DIR_VARIABLE = "REWARDLAB_DATA_DIR"
 NAME_LENGTH = 80
 """Longest learner or design name stored."""
+
+
+class StoreSchemaError(RewardLabError, RuntimeError):
+    """The database holds the lab's tables in a shape this version does not write."""
 
 
 def data_dir() -> Path:
@@ -56,6 +72,8 @@ class _DesignRow(_Base):
     name: Mapped[str] = mapped_column(String(NAME_LENGTH), unique=True)
     text: Mapped[str] = mapped_column(Text)
     rewards: Mapped[dict[str, float]] = mapped_column(JSON)
+    rules: Mapped[dict[str, Any]] = mapped_column(JSON, default=dict, server_default="{}")
+    """The design's world rules: ``danger``, ``slip`` and ``max_steps`` (missing: defaults)."""
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
 
 
@@ -72,12 +90,14 @@ class QuizAttempt:
 
 @dataclass(frozen=True)
 class Design:
-    """A saved grid design: map text and its reward table."""
+    """A saved grid design: map text, its reward table and its rules."""
 
     id: int
     name: str
     text: str
     rewards: dict[str, float]
+    rules: dict[str, Any]
+    """``danger``, ``slip`` and ``max_steps`` as saved; a rule left out means its default."""
     created_at: datetime
 
 
@@ -96,6 +116,25 @@ class Store:
             Path(self.url.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
         self.engine: Engine = create_engine(self.url)
         _Base.metadata.create_all(self.engine)
+        self._check_columns()
+
+    def _check_columns(self) -> None:
+        # create_all leaves an existing table as it is, so a database made by an earlier
+        # version would fail later with a raw SQL error on the first query that names a
+        # new column. Say so now, in words.
+        found = inspect(self.engine)
+        for table in _Base.metadata.sorted_tables:
+            have = {column["name"] for column in found.get_columns(table.name)}
+            missing = [column.name for column in table.columns if column.name not in have]
+            if missing:
+                where = self.engine.url.render_as_string(hide_password=True)
+                self.engine.dispose()
+                raise StoreSchemaError(
+                    f"the database at {where} was made by an earlier rewardlab: its "
+                    f"{table.name} table has no {', '.join(missing)} column; move that "
+                    f"database aside (or point ${DATABASE_URL_VARIABLE} at a new one) and "
+                    "the lab creates a fresh one"
+                )
 
     def close(self) -> None:
         self.engine.dispose()
@@ -116,14 +155,25 @@ class Store:
         with Session(self.engine) as session:
             return [_attempt(row) for row in session.scalars(query)]
 
-    def save_design(self, name: str, text: str, rewards: dict[str, float]) -> Design:
-        """Save a design under ``name``, replacing an earlier design of the same name."""
+    def save_design(
+        self,
+        name: str,
+        text: str,
+        rewards: dict[str, float],
+        rules: dict[str, Any] | None = None,
+    ) -> Design:
+        """Save a design under ``name``, replacing an earlier design of the same name.
+
+        Args:
+            rules: ``danger``, ``slip`` and ``max_steps``; those left out mean their defaults.
+        """
         with Session(self.engine, expire_on_commit=False) as session:
             row = session.scalar(select(_DesignRow).where(_DesignRow.name == name))
             if row is None:
                 row = _DesignRow(name=name)
                 session.add(row)
-            row.text, row.rewards, row.created_at = text, rewards, datetime.now(UTC)
+            row.text, row.rewards, row.rules = text, rewards, dict(rules or {})
+            row.created_at = datetime.now(UTC)
             session.commit()
         return _design(row)
 
@@ -144,4 +194,6 @@ def _attempt(row: _AttemptRow) -> QuizAttempt:
 
 
 def _design(row: _DesignRow) -> Design:
-    return Design(row.id, row.name, row.text, dict(row.rewards), _aware(row.created_at))
+    return Design(
+        row.id, row.name, row.text, dict(row.rewards), dict(row.rules or {}), _aware(row.created_at)
+    )

@@ -32,6 +32,10 @@ Probability = Annotated[float, Field(allow_inf_nan=False, ge=0.0, le=1.0)]
 Algorithm = Literal["q_learning", "sarsa", "expected_sarsa", "double_q", "monte_carlo"]
 Schedule = Literal["constant", "linear", "exponential", "random", "softmax"]
 DangerChoice = Literal["continue", "end", "restart"]
+Slip = Annotated[float, Field(allow_inf_nan=False, ge=0.0, lt=1.0)]
+"""The chance a move goes sideways: below 1, or a move would never go its way."""
+MaxSteps = Annotated[Whole, Field(ge=1, le=1_000)]
+"""An episode's time limit in moves."""
 
 
 class _Strict(BaseModel):
@@ -59,8 +63,8 @@ class WorldIn(_Strict):
     )
     rewards: RewardsIn | None = None
     danger: DangerChoice | None = None
-    slip: Annotated[float, Field(allow_inf_nan=False, ge=0.0, lt=1.0)] | None = None
-    max_steps: Annotated[Whole, Field(ge=1, le=1_000)] | None = None
+    slip: Slip | None = None
+    max_steps: MaxSteps | None = None
 
 
 class CompileIn(_Strict):
@@ -69,8 +73,8 @@ class CompileIn(_Strict):
     text: str = Field(..., max_length=MAX_MAP_TEXT)
     rewards: RewardsIn = Field(default_factory=RewardsIn)
     danger: DangerChoice = "continue"
-    slip: Annotated[float, Field(allow_inf_nan=False, ge=0.0, lt=1.0)] = 0.0
-    max_steps: Annotated[Whole, Field(ge=1, le=1_000)] = 100
+    slip: Slip = 0.0
+    max_steps: MaxSteps = 100
     name: str = Field("design", max_length=NAME_LENGTH)
 
 
@@ -237,16 +241,26 @@ class AttemptListOut(BaseModel):
 
 
 class DesignIn(_Strict):
+    """A design to save: map text, its reward table and its rules (left out: defaults)."""
+
     name: str = Field(..., min_length=1, max_length=NAME_LENGTH)
     text: str = Field(..., max_length=MAX_MAP_TEXT)
     rewards: RewardsIn = Field(default_factory=RewardsIn)
+    danger: DangerChoice | None = None
+    slip: Slip | None = None
+    max_steps: MaxSteps | None = None
 
 
 class DesignOut(BaseModel):
+    """A saved design, its reward table and rules filled in."""
+
     id: int
     name: str
     text: str
     rewards: dict[str, float]
+    danger: DangerChoice
+    slip: float
+    max_steps: int
     created_at: datetime
 
 

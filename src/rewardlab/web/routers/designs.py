@@ -6,6 +6,7 @@ from typing import Annotated, Any
 
 from fastapi import APIRouter, HTTPException, Path
 
+from rewardlab.envs import GridWorld
 from rewardlab.store import Design
 from rewardlab.web import worlds
 from rewardlab.web.deps import StoreDep
@@ -18,23 +19,52 @@ DesignId = Annotated[int, Path(ge=1, le=2**31 - 1, description="A saved design's
 """Ids the store's integer column holds on every database (PostgreSQL's is 32-bit)."""
 
 
+def _rules(world: GridWorld) -> dict[str, Any]:
+    return {"danger": world.danger.value, "slip": float(world.slip), "max_steps": world.max_steps}
+
+
+_DEFAULT_RULES = _rules(GridWorld.from_text("S G"))
+"""What a rule the store does not hold means: a grid world's own default."""
+
+
+def _out(design: Design) -> dict[str, Any]:
+    return {
+        "id": design.id,
+        "name": design.name,
+        "text": design.text,
+        "rewards": design.rewards,
+        **_DEFAULT_RULES,
+        **design.rules,
+        "created_at": design.created_at,
+    }
+
+
 @router.get("", response_model=DesignListOut)
 def list_designs(store: StoreDep) -> dict[str, Any]:
     """Every saved design, by name."""
-    return {"designs": store.designs()}
+    return {"designs": [_out(design) for design in store.designs()]}
 
 
 @router.post("", response_model=DesignOut, responses=refusals(400, 422))
-def save_design(design: DesignIn, store: StoreDep) -> Design:
-    """Save a design after checking it is a valid map (same name: replaced)."""
-    world = worlds.designed(design.text, design.rewards)
-    return store.save_design(design.name.strip(), world.layout.to_text(), world.rewards.as_dict())
+def save_design(design: DesignIn, store: StoreDep) -> dict[str, Any]:
+    """Save a design after checking it is a valid map with valid rules (same name: replaced)."""
+    world = worlds.designed(
+        design.text,
+        design.rewards,
+        danger=design.danger,
+        slip=design.slip,
+        max_steps=design.max_steps,
+    )
+    saved = store.save_design(
+        design.name.strip(), world.layout.to_text(), world.rewards.as_dict(), _rules(world)
+    )
+    return _out(saved)
 
 
 @router.get("/{design_id}", response_model=DesignOut, responses=refusals(404, 422))
-def get_design(design_id: DesignId, store: StoreDep) -> Design:
+def get_design(design_id: DesignId, store: StoreDep) -> dict[str, Any]:
     """One saved design."""
     found = store.design(design_id)
     if found is None:
         raise HTTPException(404, detail=f"no saved design has id {design_id}")
-    return found
+    return _out(found)

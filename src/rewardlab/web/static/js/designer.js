@@ -81,7 +81,7 @@ export class Designer {
     }
   }
 
-  /** Danger mode, slip and time limit, from a map's tables (missing ones: the defaults). */
+  /** Danger mode, slip and time limit, from a map's tables or a saved design (missing ones: the defaults). */
   setRules(rules) {
     for (const [field, input] of Object.entries(RULES)) {
       const value = rules[field] ?? DEFAULT_RULES[field];
@@ -240,8 +240,7 @@ export class Designer {
 
   async save() {
     try {
-      const { name, text, rewards } = this.design();
-      const saved = await api("/api/designs", { name, text, rewards });
+      const saved = await api("/api/designs", this.design());
       await this.refreshSaved(saved.id);
       this.report(true, `✓ Saved “${saved.name}”. Load it again any time from the list.`);
     } catch (error) {
@@ -261,8 +260,7 @@ export class Designer {
     const design = await api(`/api/designs/${id}`);
     this.root.querySelector("#design-name").value = design.name;
     this.setRewards(design.rewards);
-    // A saved design keeps its map and rewards only, so its rules start from the defaults.
-    this.setRules(DEFAULT_RULES);
+    this.setRules(design);
     this.text.value = design.text.trimEnd();
     this.fromText();
   }
