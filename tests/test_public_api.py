@@ -48,6 +48,7 @@ def test_every_error_is_a_rewardlab_error() -> None:
         "ConfigError",
         "ConvergenceError",
         "RunFileError",
+        "StoreSchemaError",
     ):
         assert issubclass(getattr(rewardlab, name), rewardlab.RewardLabError)
 

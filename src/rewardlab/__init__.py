@@ -27,6 +27,7 @@ from rewardlab.errors import (
     MapNotFoundError,
     RewardLabError,
     RunFileError,
+    StoreSchemaError,
 )
 
 if _typing.TYPE_CHECKING:
@@ -81,6 +82,7 @@ __all__ = [
     "Rewards",
     "RunFileError",
     "Shaping",
+    "StoreSchemaError",
     "TDConfig",
     "TabularMDP",
     "TrainResult",

@@ -7,7 +7,8 @@ One tree, so callers can catch all of the lab's own complaints at once::
     ├── MapNotFoundError   neither a built-in map nor a readable file
     ├── ConfigError        a hyper-parameter or setting is out of range
     ├── ConvergenceError   a planner ran out of iterations
-    └── RunFileError       a saved run is missing, damaged or not ours
+    ├── RunFileError       a saved run is missing, damaged or not ours
+    └── StoreSchemaError   the lab's database was made by another version
 
 The CLI turns any of these into one line on stderr and exit code 2; the web API turns
 them into a 4xx naming the field. Messages say what was wrong, the offending value and
@@ -53,3 +54,7 @@ class RunFileError(RewardLabError, OSError):
     """A saved run is missing, damaged, or not a rewardlab run file."""
 
     field = "path"
+
+
+class StoreSchemaError(RewardLabError, RuntimeError):
+    """The database holds the lab's tables in a shape this version does not write."""

@@ -4,12 +4,7 @@ SQLite in the user's data directory by default; any SQLAlchemy URL (PostgreSQL w
 ``postgres`` extra) through ``REWARDLAB_DATABASE_URL``.
 """
 
-from rewardlab.store.db import (
-    Design,
-    QuizAttempt,
-    Store,
-    StoreSchemaError,
-    default_database_url,
-)
+from rewardlab.errors import StoreSchemaError
+from rewardlab.store.db import Design, QuizAttempt, Store, default_database_url
 
 __all__ = ["Design", "QuizAttempt", "Store", "StoreSchemaError", "default_database_url"]

@@ -22,16 +22,12 @@ from sqlalchemy import (
 from sqlalchemy.engine import Engine
 from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column
 
-from rewardlab.errors import RewardLabError
+from rewardlab.errors import StoreSchemaError
 
 DATABASE_URL_VARIABLE = "REWARDLAB_DATABASE_URL"
 DATA_DIR_VARIABLE = "REWARDLAB_DATA_DIR"
 NAME_LENGTH = 80
 """Longest learner or design name stored."""
-
-
-class StoreSchemaError(RewardLabError, RuntimeError):
-    """The database holds the lab's tables in a shape this version does not write."""
 
 
 def data_dir() -> Path:
