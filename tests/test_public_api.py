@@ -37,6 +37,7 @@ def test_all_lists_the_design_names_and_each_resolves() -> None:
         "web",
         "store",
         "checks",
+        "jsonable",
     }
     assert public - modules - {"register_envs"} <= set(rewardlab.__all__)
 

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import json
-import math
 import sys
 from typing import Annotated, Any
 
 import typer
+
+from rewardlab.jsonable import jsonable
 
 MapOption = Annotated[
     str,
@@ -22,22 +23,9 @@ SeedOption = Annotated[
 ]
 
 
-def _clean(value: Any) -> Any:
-    """Make ``value`` strict JSON: numpy scalars to Python, non-finite floats to null."""
-    if isinstance(value, dict):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_clean(v) for v in value]
-    if hasattr(value, "tolist"):
-        return _clean(value.tolist())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def print_json(payload: dict[str, Any]) -> None:
     """Write ``payload`` as one JSON object on stdout."""
-    sys.stdout.write(json.dumps(_clean(payload), allow_nan=False) + "\n")
+    sys.stdout.write(json.dumps(jsonable(payload), allow_nan=False) + "\n")
 
 
 def console() -> Any:

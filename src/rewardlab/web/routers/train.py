@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 from fastapi import APIRouter
 
 from rewardlab.errors import ConfigError
+from rewardlab.jsonable import jsonable
 from rewardlab.planning.result import optimal_action_mask
 from rewardlab.web import worlds
 from rewardlab.web.errors import refusals
@@ -16,19 +16,6 @@ from rewardlab.web.limits import MAX_ENV_STEPS
 from rewardlab.web.schemas import TrainIn, TrainOut
 
 router = APIRouter(prefix="/api", tags=["train"])
-
-
-def _finite(value: Any) -> Any:
-    """Plain JSON numbers: numpy scalars become Python ones, non-finite floats null."""
-    if isinstance(value, dict):
-        return {key: _finite(item) for key, item in value.items()}
-    if isinstance(value, list | tuple):
-        return [_finite(item) for item in value]
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 @router.post("/train", response_model=TrainOut, responses=refusals(400, 422))
@@ -70,7 +57,7 @@ def train(spec: TrainIn) -> dict[str, Any]:
     evaluation = result.evaluate(episodes=100, seed=spec.seed)
     rollout = result.path
     assert rollout is not None, "every web world has a model, so training gives a path"
-    payload: dict[str, Any] = _finite(
+    payload: dict[str, Any] = jsonable(
         {
             "algo": result.algo,
             "seed": result.seed,
