@@ -29,7 +29,7 @@ def test_an_unknown_backend_names_the_choices() -> None:
 def test_compile_time_is_not_training_time() -> None:
     # A fresh process: its first numba run must not count loading the kernel.
     code = (
-        "from rewardlab import train; from rewardlab.fast import warm_up_seconds;"
+        "from rewardlab import train; from rewardlab.engine import warm_up_seconds;"
         "r = train('chapter', episodes=50, backend='numba');"
         "print(r.seconds, warm_up_seconds())"
     )

@@ -7,7 +7,7 @@ import pytest
 
 from rewardlab import train
 from rewardlab.errors import ConfigError
-from rewardlab.fast.parallel import check_workers, parse_seed_range, train_many
+from rewardlab.batch.parallel import check_workers, parse_seed_range, train_many
 
 
 def test_parse_seed_range() -> None:

@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from rewardlab.cli import app
 from rewardlab.errors import ConfigError
-from rewardlab.fast.sweep import parse_grid, sweep
+from rewardlab.batch.sweep import parse_grid, sweep
 
 
 def test_a_sweep_has_one_row_per_run_in_order() -> None:

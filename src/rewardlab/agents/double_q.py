@@ -5,9 +5,9 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from rewardlab.agents.config import TDConfig
-from rewardlab.agents.kernel import DOUBLE_Q
 from rewardlab.agents.result import TrainResult
 from rewardlab.agents.runner import run_td
+from rewardlab.engine.kernel import DOUBLE_Q
 from rewardlab.envs.mdp import TabularMDP
 
 

@@ -8,12 +8,13 @@ from typing import Any
 
 import numpy as np
 
-from rewardlab.agents import kernel
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.exploration import epsilon_per_episode
 from rewardlab.agents.result import TrainResult
-from rewardlab.agents.runner import DEFAULT_MAX_STEPS, training_rng
+from rewardlab.agents.runner import training_rng
+from rewardlab.engine import kernel
 from rewardlab.errors import ConfigError
+from rewardlab.limits import step_cap
 
 _CODES = {
     "q_learning": kernel.Q_LEARNING,
@@ -62,7 +63,7 @@ def train_by_stepping(
     epsilons = epsilon_per_episode(config)
     softmax, tau = config.schedule == "softmax", config.temperature
     spec = getattr(env, "spec", None)
-    cap = config.max_steps or getattr(spec, "max_episode_steps", None) or DEFAULT_MAX_STEPS
+    cap = step_cap(config.max_steps, getattr(spec, "max_episode_steps", None))
     n = config.episodes
     returns, lengths = np.zeros(n), np.zeros(n, dtype=np.int64)
     successes, explored = np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)

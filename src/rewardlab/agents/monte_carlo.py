@@ -7,13 +7,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-from rewardlab.agents import kernel
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.exploration import epsilon_per_episode
-from rewardlab.agents.result import TrainResult, goal_outcomes
-from rewardlab.agents.runner import pick_backend, step_cap, training_rng
+from rewardlab.agents.result import TrainResult
+from rewardlab.agents.runner import pick_backend, training_rng
+from rewardlab.engine import kernel
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import ConfigError
+from rewardlab.limits import step_cap
 
 
 def monte_carlo(
@@ -53,7 +54,7 @@ def monte_carlo(
     cum_prob = np.cumsum(mdp.prob, axis=2).ravel().tolist()
     reward = mdp.reward.ravel().tolist()
     terminated = mdp.terminated.ravel().tolist()
-    goal = goal_outcomes(mdp).ravel().tolist()
+    goal = mdp.goal.ravel().tolist()
     start_cum = np.cumsum(mdp.start).tolist()
     buf, cursor = [0.0] * kernel.RNG_BLOCK, [kernel.RNG_BLOCK]
     epsilons = epsilon_per_episode(config)
@@ -61,7 +62,7 @@ def monte_carlo(
     returns, lengths = np.zeros(n), np.zeros(n, dtype=np.int64)
     successes, explored = np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
     softmax = config.schedule == "softmax"
-    cap = step_cap(mdp, config)
+    cap = step_cap(config.max_steps, mdp.max_steps)
     started = time.perf_counter()
     for episode in range(n):
         u = kernel.uniform(buf, cursor, rng)

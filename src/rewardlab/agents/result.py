@@ -10,8 +10,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rewardlab.agents.config import TDConfig
-from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import ConfigError, ConvergenceError
+from rewardlab.limits import step_cap
 from rewardlab.planning.paths import Rollout, greedy_rollout
 from rewardlab.planning.result import greedy_policy, optimal_action_mask
 
@@ -108,8 +109,34 @@ class TrainResult:
             self.mdp, self.q, episodes=episodes, seed=seed, max_steps=self.config.max_steps
         )
 
+    def values(self) -> NDArray[np.float64]:
+        """``V(s) = max_a Q(s, a)``, 0 where nothing is decided (goal and wall cells)."""
+        v = self.q.max(axis=1)
+        if self.mdp is not None:
+            v[self.mdp.terminal_mask] = 0.0
+        return np.asarray(v)
+
+    def best_actions(self) -> list[list[int]]:
+        """Every action tied for best per state (empty where nothing is decided).
+
+        The greedy path and :meth:`evaluate` pick among these at random.
+        """
+        best = optimal_action_mask(self.q)
+        decided = (
+            ~self.mdp.terminal_mask if self.mdp is not None else np.ones(len(self.q), dtype=bool)
+        )
+        return [
+            np.flatnonzero(best[state]).tolist() if decided[state] else []
+            for state in range(len(self.q))
+        ]
+
     def to_dict(self, *, evaluation_episodes: int = 100) -> dict[str, Any]:
-        """DESIGN.md's JSON fields plus how the run went."""
+        """The one JSON form of a run (CLI ``--json``, ``POST /api/train``, run files).
+
+        The fields are listed in docs/architecture.md ("JSON shapes"). ``path`` is the
+        list of states the greedy walk visits and ``rollout`` the whole walk; both, with
+        ``evaluation`` and ``success_rate``, are null when the run has no model.
+        """
         payload: dict[str, Any] = {
             "env": self.env_name,
             "algo": self.algo,
@@ -120,25 +147,27 @@ class TrainResult:
             "episodes": len(self.returns),
             "config": self.config.as_dict(),
             "q": self.q.tolist(),
+            "v": self.values().tolist(),
+            "policy": self.policy,
+            "best_actions": self.best_actions(),
             "returns": self.returns.tolist(),
             "lengths": self.lengths.tolist(),
             "epsilons": self.epsilons.tolist(),
             "successes": self.successes.tolist(),
             "explored": self.explored.tolist(),
-            "policy": self.policy,
             "path": None,
+            "rollout": None,
+            "evaluation": None,
             "success_rate": None,
-            "mean_return": None,
             "optimal": self.optimal,
+            "trace": list(self.trace),
         }
         if self.mdp is not None and self.path is not None:
+            evaluation = self.evaluate(evaluation_episodes, seed=self.seed)
             payload["path"] = self.path.states
             payload["rollout"] = self.path.to_dict()
-            evaluation = self.evaluate(evaluation_episodes)
+            payload["evaluation"] = evaluation.to_dict()
             payload["success_rate"] = evaluation.success_rate
-            payload["mean_return"] = evaluation.mean_return
-        if self.trace:
-            payload["trace"] = self.trace
         return payload
 
 
@@ -165,16 +194,6 @@ def greedy_is_optimal(mdp: TabularMDP, q: NDArray[np.float64], gamma: float) -> 
     return abs(float(mdp.start @ achieved.v) - optimum) <= 1e-6 * max(1.0, abs(optimum))
 
 
-def goal_outcomes(mdp: TabularMDP) -> NDArray[np.bool_]:
-    """Which outcomes reach the goal: the GOAL event, or the best-paying way to end."""
-    if mdp.event is not None:
-        return np.asarray(mdp.event == Event.GOAL)
-    if not mdp.terminated.any():
-        return np.zeros_like(mdp.terminated)
-    best_end = mdp.reward[mdp.terminated].max()
-    return np.asarray(mdp.terminated & (mdp.reward >= best_end) & (mdp.prob > 0))
-
-
 def evaluate_greedy(
     mdp: TabularMDP,
     q: NDArray[np.float64],
@@ -189,11 +208,11 @@ def evaluate_greedy(
             f"episodes must be a whole number ≥ 1, got {episodes!r}", field="episodes"
         )
     rng = np.random.default_rng(seed)
-    cap = max_steps or mdp.max_steps or 100
+    cap = step_cap(max_steps, mdp.max_steps)
     # The same ties as the greedy path: actions within TIE_TOLERANCE of the best.
     best = optimal_action_mask(q)
     cum = np.cumsum(mdp.prob, axis=2)
-    goal = goal_outcomes(mdp)
+    goal = mdp.goal
     successes = 0
     total_return = 0.0
     total_length = 0

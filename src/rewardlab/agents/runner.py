@@ -8,18 +8,18 @@ from typing import Any
 
 import numpy as np
 
-from rewardlab.agents import kernel
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.exploration import epsilon_per_episode
-from rewardlab.agents.result import TrainResult, goal_outcomes
+from rewardlab.agents.result import TrainResult
+from rewardlab.engine import kernel
 from rewardlab.envs.mdp import Event, TabularMDP
 from rewardlab.errors import ConfigError
+from rewardlab.limits import step_cap
 
 BACKENDS = ("auto", "python", "numba")
 NUMBA_THRESHOLD_STEPS = 2_000_000
 """Above this many possible steps (episodes × step cap) ``auto`` picks numba: its ~0.5 s
 start-up is then cheaper than CPython's ~1 µs a step."""
-DEFAULT_MAX_STEPS = 100
 
 
 def training_rng(seed: int) -> np.random.Generator:
@@ -27,11 +27,6 @@ def training_rng(seed: int) -> np.random.Generator:
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ConfigError(f"seed must be a whole number ≥ 0, got {seed!r}", field="seed")
     return np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(2)[0])
-
-
-def step_cap(mdp: TabularMDP, config: TDConfig) -> int:
-    """Steps allowed per episode: the config's, else the environment's, else 100."""
-    return config.max_steps or mdp.max_steps or DEFAULT_MAX_STEPS
 
 
 def pick_backend(backend: str, mdp: TabularMDP, config: TDConfig) -> str:
@@ -42,16 +37,16 @@ def pick_backend(backend: str, mdp: TabularMDP, config: TDConfig) -> str:
         )
     if backend != "auto":
         return backend
-    from rewardlab.fast import numba_available
+    from rewardlab.engine import numba_available
 
-    big = config.episodes * step_cap(mdp, config) > NUMBA_THRESHOLD_STEPS
+    big = config.episodes * step_cap(config.max_steps, mdp.max_steps) > NUMBA_THRESHOLD_STEPS
     return "numba" if big and numba_available() else "python"
 
 
 def kernel_inputs(
     algo: int, mdp: TabularMDP, config: TDConfig, rng: np.random.Generator, trace: int
 ) -> dict[str, Any]:
-    """Every argument of :func:`rewardlab.agents.kernel.td_kernel`, as NumPy arrays and scalars."""
+    """Every argument of :func:`rewardlab.engine.kernel.td_kernel`, as NumPy arrays and scalars."""
     n_pairs = mdp.n_states * mdp.n_actions
     n = config.episodes
     q = np.full(n_pairs * (3 if algo == kernel.DOUBLE_Q else 1), config.q_init)
@@ -63,7 +58,7 @@ def kernel_inputs(
         "cum_prob": np.cumsum(mdp.prob, axis=2).ravel(),
         "reward": mdp.reward.ravel(),
         "terminated": mdp.terminated.ravel(),
-        "goal": goal_outcomes(mdp).ravel(),
+        "goal": mdp.goal.ravel(),
         "n_states": mdp.n_states,
         "n_actions": mdp.n_actions,
         "n_outcomes": mdp.n_outcomes,
@@ -75,7 +70,7 @@ def kernel_inputs(
         "temperature": config.temperature,
         "alpha": config.alpha,
         "gamma": config.gamma,
-        "max_steps": step_cap(mdp, config),
+        "max_steps": step_cap(config.max_steps, mdp.max_steps),
         "buf": np.zeros(kernel.RNG_BLOCK),
         "at": kernel.RNG_BLOCK,
         "rng": rng,
@@ -105,7 +100,7 @@ def run_td(
     trace: int = 0,
     progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
-    """Train one of the TD learners of :mod:`rewardlab.agents.kernel` on ``mdp``.
+    """Train one of the TD learners of :mod:`rewardlab.engine.kernel` on ``mdp``.
 
     ``seconds`` times the training loop only: the numba kernel is compiled (or loaded
     from numba's cache) before the clock starts. With ``progress``, the episodes run in
@@ -125,7 +120,7 @@ def run_td(
         }
         run: Any = kernel.td_kernel
     else:
-        from rewardlab.fast import numba_td_kernel
+        from rewardlab.engine import numba_td_kernel
 
         run = numba_td_kernel()
     started = time.perf_counter()

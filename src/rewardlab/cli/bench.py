@@ -22,7 +22,7 @@ SMOKE_NOTE = (
 
 def bench(size: SizeOption = "full", as_json: JsonFlag = False) -> None:
     """Measure steps per second of each way to learn, and value iteration, on this machine."""
-    from rewardlab.fast.bench import run_bench
+    from rewardlab.batch.bench import run_bench
 
     report = run_bench(size)
     if as_json:

@@ -38,9 +38,9 @@ def sweep(
     as_json: JsonFlag = False,
 ) -> None:
     """Train every algorithm with every setting and seed; print one row per run."""
-    from rewardlab.fast.parallel import parse_seed_range
-    from rewardlab.fast.sweep import parse_grid
-    from rewardlab.fast.sweep import sweep as run_sweep
+    from rewardlab.batch.parallel import parse_seed_range
+    from rewardlab.batch.sweep import parse_grid
+    from rewardlab.batch.sweep import sweep as run_sweep
 
     if out is not None:
         check_folder(out, "--out", "sweep.csv, sweep.json and sweep.png")

@@ -164,7 +164,7 @@ def train_seeds(
     env: Any, seeds: str, settings: dict[str, Any], *, plot: str | None, as_json: bool
 ) -> None:
     """Train one run per seed across the cores and report their mean and spread."""
-    from rewardlab.fast.parallel import train_many
+    from rewardlab.batch.parallel import train_many
 
     if as_json:
         many = train_many(env, seeds=seeds, **settings)

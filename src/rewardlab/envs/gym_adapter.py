@@ -16,23 +16,7 @@ from gymnasium import spaces
 from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.lineworld import LineWorld
 from rewardlab.envs.maps import World, load_map
-from rewardlab.envs.mdp import Event
-
-_MESSAGES = {
-    Event.MOVE: "moved",
-    Event.WALL: "hit the wall",
-    Event.DANGER: "entered danger",
-    Event.GOAL: "reached the goal",
-    Event.STAY: "the episode is over",
-}
-
-
-def describe(event: Event, reward: float, slipped: bool = False) -> str:
-    """A learner-facing sentence for one step, e.g. ``'hit the wall: -5'``."""
-    text = _MESSAGES[event]
-    if slipped:
-        text = "slipped and " + text
-    return f"{text}: {reward:+g}"
+from rewardlab.envs.mdp import Event, describe
 
 
 class TabularEnv(gym.Env[Any, Any]):

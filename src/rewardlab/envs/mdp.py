@@ -33,6 +33,28 @@ class Event(IntEnum):
     def label(self) -> str:
         return self.name.lower()
 
+    @property
+    def message(self) -> str:
+        """What the learner is told when a step has this outcome (the CLI, the page, ``info``)."""
+        return _EVENT_MESSAGES[self]
+
+
+_EVENT_MESSAGES = {
+    Event.MOVE: "moved",
+    Event.WALL: "hit the wall",
+    Event.DANGER: "entered danger",
+    Event.GOAL: "reached the goal",
+    Event.STAY: "the episode is over",
+}
+SLIP_PREFIX = "slipped and "
+"""Put before an event's message when the move went sideways."""
+
+
+def describe(event: Event, reward: float, slipped: bool = False) -> str:
+    """A learner-facing sentence for one step, e.g. ``'hit the wall: -5'``."""
+    text = (SLIP_PREFIX if slipped else "") + event.message
+    return f"{text}: {reward:+g}"
+
 
 @dataclass(frozen=True, eq=False)
 class TabularMDP:
@@ -58,6 +80,11 @@ class TabularMDP:
     max_steps: int | None = None
     """Steps after which an episode is truncated (never terminated)."""
     name: str = "mdp"
+    reaches_goal: NDArray[np.bool_] | None = None
+    """Which outcomes end the episode at a goal: the lab's one meaning of success.
+
+    Left out, it is worked out once: the GOAL event where the world labels its outcomes,
+    else :func:`best_endings` (FrozenLake's G, CliffWalking's goal, Taxi's drop-off)."""
 
     def __post_init__(self) -> None:
         shape = self.next_state.shape
@@ -74,8 +101,30 @@ class TabularMDP:
             raise ConfigError(f"the start distribution sums to {self.start.sum()}, not 1")
         if not self.action_names:
             object.__setattr__(self, "action_names", tuple(str(a) for a in range(shape[1])))
-        for array in (self.next_state, self.prob, self.reward, self.terminated, self.start):
+        if self.reaches_goal is None:
+            goal = (
+                (self.event == Event.GOAL) & self.terminated
+                if self.event is not None
+                else best_endings(self.reward, self.terminated & (self.prob > 0))
+            )
+            object.__setattr__(self, "reaches_goal", np.asarray(goal, dtype=bool))
+        elif self.reaches_goal.shape != shape:
+            raise ConfigError(f"reaches_goal has shape {self.reaches_goal.shape}, expected {shape}")
+        for array in (
+            self.next_state,
+            self.prob,
+            self.reward,
+            self.terminated,
+            self.start,
+            self.goal,
+        ):
             array.setflags(write=False)
+
+    @property
+    def goal(self) -> NDArray[np.bool_]:
+        """:attr:`reaches_goal`, always filled in."""
+        assert self.reaches_goal is not None, "filled in by __post_init__"
+        return self.reaches_goal
 
     @property
     def n_states(self) -> int:
@@ -106,6 +155,20 @@ class TabularMDP:
     def expected_reward(self) -> NDArray[np.float64]:
         """``r(s, a) = Σ_k p_k · r_k``, shape ``(n_states, n_actions)``."""
         return np.asarray((self.prob * self.reward).sum(axis=2))
+
+
+def best_endings(reward: NDArray[np.float64], ended: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """Which of the ``ended`` steps reach the goal, for a world that does not say: those
+    paying the most of all the ways to end.
+
+    It is right for Gymnasium's toy-text worlds (FrozenLake's G pays 1 and a hole 0,
+    CliffWalking ends only at its goal, Taxi only at a right drop-off), and it is the rule
+    model-free training applies to the episodes it saw end (see
+    :func:`rewardlab.agents.gym_loop.train_by_stepping`).
+    """
+    if not ended.any():
+        return np.zeros(ended.shape, dtype=bool)
+    return np.asarray(ended & (reward >= reward[ended].max()))
 
 
 def mdp_from_transitions(

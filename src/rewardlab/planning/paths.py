@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.limits import step_cap
 from rewardlab.planning.result import optimal_action_mask
 
 
@@ -98,11 +99,11 @@ def greedy_rollout(
     On slippery worlds that is the outcome that did not slip; for models without slip
     labels (Gymnasium's), the likeliest outcome. Ties among equally good actions are
     broken with ``rng`` (the first one without it); ``exact`` says ``q`` is a planner's.
-    The walk stops at a terminal step, at ``max_steps`` (default: the MDP's time limit,
-    or ``4 × n_states``), or as soon as it returns to an earlier state, which for a
-    deterministic policy means it would loop forever.
+    The walk stops at a terminal step, at the step cap (``max_steps``, else the MDP's time
+    limit, see :func:`rewardlab.limits.step_cap`), or as soon as it returns to an earlier
+    state, which for a deterministic policy means it would loop forever.
     """
-    cap = max_steps or mdp.max_steps or 4 * mdp.n_states
+    cap = step_cap(max_steps, mdp.max_steps)
     best = optimal_action_mask(q)
     state = mdp.start_state
     states: list[int] = [state]
@@ -129,11 +130,7 @@ def greedy_rollout(
         states.append(next_state)
         if mdp.terminated[state, action, k]:
             terminated = True
-            if event is not None:
-                reached_goal = event is Event.GOAL
-            else:
-                # Without event labels, the goal is the best-paying way to end an episode.
-                reached_goal = rewards[-1] >= float(mdp.reward[mdp.terminated].max())
+            reached_goal = bool(mdp.goal[state, action, k])
             break
         if next_state in seen:
             loop = True

@@ -1,4 +1,4 @@
-"""Compile :mod:`rewardlab.agents.kernel` with numba, helpers and all.
+"""Compile :mod:`rewardlab.engine.kernel` with numba, helpers and all.
 
 The kernel's source calls its helpers (``pick_action``, ``best_value``, …) by global
 name. numba resolves globals when it compiles, so each function is rebuilt over a
@@ -20,7 +20,7 @@ from typing import Any
 
 import numba
 
-from rewardlab.agents import kernel
+from rewardlab.engine import kernel
 
 HELPERS = ("best_value", "pick_greedy", "pick_action", "expected_value")
 """In dependency order: each is compiled after the helpers it calls."""

@@ -3,7 +3,7 @@
 Everything here is plain Python over flat sequences (index ``(s * n_actions + a) *
 n_outcomes + k``) and small integers, so the same source runs under CPython on lists (the
 ``python`` backend) and compiled by numba on arrays (the ``numba`` backend, see
-:mod:`rewardlab.fast`), giving bit-identical results for the same seed.
+:mod:`rewardlab.engine`), giving bit-identical results for the same seed.
 
 Random numbers come from a NumPy ``Generator`` in blocks: ``buf`` holds uniforms in
 [0, 1) and ``at`` is the next unused one, so a draw is ``u = buf[at]`` then ``at += 1``.

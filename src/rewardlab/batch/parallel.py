@@ -25,8 +25,8 @@ from numpy.typing import NDArray
 from rewardlab.agents.exploration import epsilon_per_episode
 from rewardlab.agents.result import TrainResult
 from rewardlab.agents.runner import pick_backend
+from rewardlab.engine import numba_td_kernel
 from rewardlab.errors import ConfigError
-from rewardlab.fast import numba_td_kernel
 
 MAX_SEEDS = 100_000
 

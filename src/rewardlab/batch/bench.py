@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from rewardlab.errors import ConfigError
+from rewardlab.limits import step_cap
 
 ALPHA, GAMMA, EPSILON = 0.1, 0.99, 0.1
 
@@ -67,7 +68,7 @@ def run_bench(size: str = "full") -> dict[str, Any]:
         raise ConfigError(
             f"unknown bench size {size!r}; choose one of {', '.join(WORKLOADS)}", field="size"
         )
-    from rewardlab.fast import warm_up_seconds
+    from rewardlab.engine import warm_up_seconds
 
     work = WORKLOADS[size]
     start_seconds = warm_up_seconds()
@@ -142,7 +143,7 @@ def _learning_row(name: str, env: Any, work: Workload) -> dict[str, Any]:
 
     scale = work.maze_episodes_scale if name.startswith("maze") else 1.0
     mdp = as_mdp(env)
-    cap = mdp.max_steps or 100
+    cap = step_cap(None, mdp.max_steps)
     row: dict[str, Any] = {"env": name, "states": mdp.n_states}
     episodes = max(1, int(work.usual_episodes * scale))
     started = time.perf_counter()
@@ -168,7 +169,7 @@ def _learning_row(name: str, env: Any, work: Workload) -> dict[str, Any]:
 def _many_seeds(work: Workload) -> dict[str, Any]:
     import gymnasium as gym
 
-    from rewardlab.fast.parallel import train_many
+    from rewardlab.batch.parallel import train_many
 
     env = gym.make("FrozenLake-v1", map_name="8x8", is_slippery=False)
     settings: dict[str, Any] = {

@@ -1,4 +1,4 @@
-"""The numba fast path: the same kernels as :mod:`rewardlab.agents.kernel`, compiled.
+"""The numba fast path: the same kernels as :mod:`rewardlab.engine.kernel`, compiled.
 
 Importing this package does not import numba; the kernels compile on first use (and
 numba's disk cache makes that a load, not a compile, in every later process).
@@ -26,7 +26,7 @@ def numba_td_kernel() -> Any:
     ``NUMBA_DISABLE_JIT=1`` makes this the kernel's Python source.
     """
     started = time.perf_counter()
-    from rewardlab.fast.compile import compile_kernel
+    from rewardlab.engine.compile import compile_kernel
 
     run = compile_kernel()
     run(**_tiny_inputs())
@@ -44,9 +44,9 @@ def _tiny_inputs() -> dict[str, Any]:
     """Inputs typed exactly like a real run's (so numba compiles the signature real runs use)."""
     import numpy as np
 
-    from rewardlab.agents import kernel
     from rewardlab.agents.config import TDConfig
     from rewardlab.agents.runner import kernel_inputs, training_rng
+    from rewardlab.engine import kernel
     from rewardlab.envs.mdp import TabularMDP
 
     mdp = TabularMDP(

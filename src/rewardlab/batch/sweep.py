@@ -23,8 +23,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rewardlab.agents.config import algorithm_name
+from rewardlab.batch.parallel import check_workers
 from rewardlab.errors import ConfigError
-from rewardlab.fast.parallel import check_workers
 
 EXECUTORS = ("processes", "ray")
 SWEEPABLE = ("alpha", "gamma", "epsilon", "temperature", "q_init", "epsilon_min")
