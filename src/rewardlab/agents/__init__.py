@@ -1,34 +1,55 @@
-"""Learners, one file each: Q-learning, SARSA, Expected SARSA, Double Q, Monte Carlo."""
+"""Learners: the learner table, ``train()``, exploration schedules, results and run files.
 
-from rewardlab.agents.config import ALGORITHMS, SCHEDULES, TDConfig, algorithm_name
-from rewardlab.agents.double_q import double_q
-from rewardlab.agents.expected_sarsa import expected_sarsa
-from rewardlab.agents.monte_carlo import monte_carlo
-from rewardlab.agents.q_learning import q_learning
-from rewardlab.agents.result import Evaluation, TrainResult
-from rewardlab.agents.sarsa import sarsa
-from rewardlab.agents.train import train
+Names load on first use (PEP 562), so that reading the learner table (the CLI's help, the
+web schemas) does not import NumPy.
+"""
 
-LEARNERS = {
-    "q_learning": q_learning,
-    "sarsa": sarsa,
-    "expected_sarsa": expected_sarsa,
-    "double_q": double_q,
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from rewardlab.agents.config import SCHEDULES, TDConfig
+    from rewardlab.agents.learners import ALGORITHMS, LEARNERS, Learner, algorithm_name, learner
+    from rewardlab.agents.result import Evaluation, TrainResult
+    from rewardlab.agents.train import train
+
+_HOMES = {
+    "ALGORITHMS": "rewardlab.agents.learners",
+    "LEARNERS": "rewardlab.agents.learners",
+    "Learner": "rewardlab.agents.learners",
+    "algorithm_name": "rewardlab.agents.learners",
+    "learner": "rewardlab.agents.learners",
+    "SCHEDULES": "rewardlab.agents.config",
+    "TDConfig": "rewardlab.agents.config",
+    "Evaluation": "rewardlab.agents.result",
+    "TrainResult": "rewardlab.agents.result",
+    "train": "rewardlab.agents.train",
 }
-"""The TD learners that run on the kernels, by name."""
+
+
+def __getattr__(name: str) -> Any:
+    if name in _HOMES:
+        value = getattr(importlib.import_module(_HOMES[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'rewardlab.agents' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
 
 __all__ = [
     "ALGORITHMS",
     "LEARNERS",
     "SCHEDULES",
     "Evaluation",
+    "Learner",
     "TDConfig",
     "TrainResult",
     "algorithm_name",
-    "double_q",
-    "expected_sarsa",
-    "monte_carlo",
-    "q_learning",
-    "sarsa",
+    "learner",
     "train",
 ]

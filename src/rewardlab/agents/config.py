@@ -8,25 +8,8 @@ from typing import Any
 from rewardlab.checks import finite, unit_interval, whole
 from rewardlab.errors import ConfigError
 
-ALGORITHMS = ("q_learning", "sarsa", "expected_sarsa", "double_q", "monte_carlo")
 SCHEDULES = ("constant", "linear", "exponential", "random", "softmax")
-
-
-def algorithm_name(name: str) -> str:
-    """Normalise ``Q-learning``/``q-learning``/``q_learning`` to ``q_learning``."""
-    key = str(name).strip().lower().replace("-", "_").replace(" ", "_")
-    aliases = {
-        "q": "q_learning",
-        "qlearning": "q_learning",
-        "double_q_learning": "double_q",
-        "mc": "monte_carlo",
-        "expected": "expected_sarsa",
-    }
-    key = aliases.get(key, key)
-    if key not in ALGORITHMS:
-        choices = ", ".join(a.replace("_", "-") for a in ALGORITHMS)
-        raise ConfigError(f"unknown algorithm {name!r}; choose one of {choices}", field="algo")
-    return key
+"""Exploration schedules (:mod:`rewardlab.agents.exploration`)."""
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from typing import Any
@@ -9,24 +10,19 @@ from typing import Any
 import numpy as np
 
 from rewardlab.agents.config import TDConfig
-from rewardlab.agents.exploration import epsilon_per_episode
+from rewardlab.agents.learners import Learner
 from rewardlab.agents.result import TrainResult
-from rewardlab.agents.runner import training_rng
+from rewardlab.agents.runner import learner_settings, training_rng
 from rewardlab.engine import kernel
+from rewardlab.engine.arrays import as_lists, run_arrays
+from rewardlab.envs.mdp import best_endings
 from rewardlab.errors import ConfigError
 from rewardlab.limits import step_cap
-
-_CODES = {
-    "q_learning": kernel.Q_LEARNING,
-    "sarsa": kernel.SARSA,
-    "expected_sarsa": kernel.EXPECTED_SARSA,
-    "double_q": kernel.DOUBLE_Q,
-}
 
 
 def train_by_stepping(
     env: Any,
-    algo: str,
+    learner: Learner,
     config: TDConfig,
     *,
     seed: int,
@@ -34,9 +30,16 @@ def train_by_stepping(
 ) -> TrainResult:
     """Train a TD learner by calling ``env.reset``/``env.step`` (backend ``gym-step``).
 
-    The learner's decisions use the same random stream and helpers as the kernels, and
-    the env is reset with seeds drawn from it, so a run is repeatable; for an env without
-    randomness of its own the Q-table equals the kernel's for the same seed.
+    Each step uses the kernel's own helpers (:func:`~rewardlab.engine.kernel.pick_action`
+    and :func:`~rewardlab.engine.kernel.td_update`) on the same random stream, and the env
+    is reset with seeds drawn from the run's seed, so a run is repeatable; for an env
+    without randomness of its own the Q-table equals the kernel's for the same seed.
+
+    Without a model nobody says which ends are goals, so success is judged from what the
+    episodes show: ``info["is_success"]`` or ``info["event"] == "goal"`` when the env
+    reports them, else :func:`~rewardlab.envs.mdp.best_endings` over the ends this run
+    saw (the best-paying way to end counts, as for a model without labels). That is right
+    for FrozenLake, CliffWalking and Taxi once the goal has been reached at least once.
 
     Raises:
         ConfigError: the env's spaces are not discrete, or the algorithm needs a model.
@@ -51,75 +54,80 @@ def train_by_stepping(
             f"got {env.observation_space} and {env.action_space}",
             field="env",
         )
-    if algo not in _CODES:
-        raise ConfigError(f"{algo} needs the env's model; pick a TD learner", field="algo")
-    code = _CODES[algo]
+    if learner.kernel is None:
+        raise ConfigError(f"{learner.label} needs the env's model; pick a TD learner", field="algo")
+    code = learner.kernel
     rng = training_rng(seed)
     n_states, n_actions = int(env.observation_space.n), int(env.action_space.n)
-    q = [config.q_init] * (n_states * n_actions)
-    q2 = list(q)
-    q_sum = [2 * config.q_init] * (n_states * n_actions)
-    buf, cursor = [0.0] * kernel.RNG_BLOCK, [kernel.RNG_BLOCK]
-    epsilons = epsilon_per_episode(config)
-    softmax, tau = config.schedule == "softmax", config.temperature
+    n_pairs = n_states * n_actions
     spec = getattr(env, "spec", None)
     cap = step_cap(config.max_steps, getattr(spec, "max_episode_steps", None))
+    settings = learner_settings(code, config, cap)
     n = config.episodes
+    run = as_lists(run_arrays(code, n_states, n_actions, n, q_init=config.q_init, trace=0))
+    q, buf, at = run.q, run.buf, kernel.RNG_BLOCK
+    low = kernel.RNG_BLOCK - kernel.DRAWS_PER_STEP
+    behaviour = 2 * n_pairs if code == kernel.DOUBLE_Q else 0
     returns, lengths = np.zeros(n), np.zeros(n, dtype=np.int64)
-    successes, explored = np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
+    explored = np.zeros(n, dtype=np.int64)
+    end_reward = np.full(n, math.nan)
+    """The reward of each episode's terminating step (NaN: cut off by the step cap)."""
+    reported: list[bool | None] = [None] * n
     env_seeds = np.random.SeedSequence(int(seed)).spawn(2)[1].generate_state(1)
     started = time.perf_counter()
     for episode in range(n):
         state, _ = env.reset(seed=int(env_seeds[0]) + episode)
-        epsilon = float(epsilons[episode])
-        behaviour = q_sum if code == kernel.DOUBLE_Q else q
+        epsilon = float(settings.epsilons[episode])
         action, was_explored = -1, 0
         for _ in range(cap):
+            if at > low:
+                at = kernel.top_up(buf, at, rng)
             # As in the kernel, an action is chosen only when a step will take it.
             if action < 0:
-                action, was_explored = kernel.choose(
-                    behaviour, state * n_actions, n_actions, epsilon, softmax, tau, buf, cursor, rng
+                action, was_explored, at = kernel.pick_action(
+                    q,
+                    behaviour + state * n_actions,
+                    n_actions,
+                    epsilon,
+                    settings.softmax,
+                    settings.temperature,
+                    buf,
+                    at,
                 )
             explored[episode] += was_explored
             following, r, ended, truncated, info = env.step(action)
             returns[episode] += r
             lengths[episode] += 1
-            index, base = state * n_actions + action, following * n_actions
-            table, other = q, q2
-            if code == kernel.DOUBLE_Q and kernel.uniform(buf, cursor, rng) >= 0.5:
-                table, other = q2, q
-            next_action, next_explored = -1, 0
+            *_, action, was_explored, at = kernel.td_update(
+                code,
+                q,
+                n_pairs,
+                state * n_actions + action,
+                float(r),
+                bool(ended),
+                int(following) * n_actions,
+                n_actions,
+                epsilon,
+                settings.softmax,
+                settings.temperature,
+                settings.alpha,
+                settings.gamma,
+                buf,
+                at,
+            )
             if ended:
-                future = 0.0
-            elif code == kernel.Q_LEARNING:
-                future = kernel.best_value(q, base, n_actions)
-            elif code == kernel.SARSA:
-                next_action, next_explored = kernel.choose(
-                    q, base, n_actions, epsilon, softmax, tau, buf, cursor, rng
-                )
-                future = q[base + next_action]
-            elif code == kernel.EXPECTED_SARSA:
-                future = kernel.expected_value(q, base, n_actions, epsilon, softmax, tau)
-            else:
-                future = other[base + kernel.greedy(table, base, n_actions, buf, cursor, rng)]
-            target = r if ended else r + config.gamma * future
-            table[index] += config.alpha * (target - table[index])
-            if code == kernel.DOUBLE_Q:
-                q_sum[index] = q[index] + q2[index]
-            if ended:
-                successes[episode] = info.get("event") == "goal" or r > 0
+                end_reward[episode] = r
+                reported[episode] = _reported_success(info)
                 break
             if truncated:
                 break
-            state = following
-            action, was_explored = next_action, next_explored
+            state = int(following)
         if progress is not None and (episode + 1) % max(1, n // 100) == 0:
             progress(episode + 1, n)
-    table_q = np.asarray(q).reshape(n_states, n_actions)
-    if code == kernel.DOUBLE_Q:
-        table_q = (table_q + np.asarray(q2).reshape(n_states, n_actions)) / 2
+    tables = np.asarray(q).reshape(-1, n_states, n_actions)
+    table_q = tables[0] if code != kernel.DOUBLE_Q else (tables[0] + tables[1]) / 2
     return TrainResult(
-        algo=algo,
+        algo=learner.name,
         config=config,
         seed=int(seed),
         backend="gym-step",
@@ -127,8 +135,33 @@ def train_by_stepping(
         q=table_q,
         returns=returns,
         lengths=lengths,
-        epsilons=epsilons,
-        successes=successes,
+        epsilons=np.asarray(settings.epsilons, dtype=np.float64),
+        successes=episode_successes(end_reward, reported),
         explored=explored,
         env_name=spec.id if spec is not None else type(env).__name__,
     )
+
+
+def episode_successes(
+    end_reward: np.ndarray[Any, np.dtype[np.float64]], reported: list[bool | None]
+) -> np.ndarray[Any, np.dtype[np.bool_]]:
+    """Which episodes reached a goal: as the env reported, else by :func:`best_endings`.
+
+    ``end_reward`` is the reward of each episode's terminating step (NaN where the step
+    cap cut it off: never a success); ``reported`` is the env's own verdict, if it gave one.
+    """
+    ended = ~np.isnan(end_reward)
+    judged = best_endings(np.nan_to_num(end_reward), ended)
+    told = np.array([flag is not None for flag in reported], dtype=bool)
+    said = np.array([bool(flag) for flag in reported], dtype=bool)
+    success: np.ndarray[Any, np.dtype[np.bool_]] = np.where(told, said, judged) & ended
+    return success
+
+
+def _reported_success(info: dict[str, Any]) -> bool | None:
+    """The env's own word on whether this end is a goal, if it says."""
+    if "is_success" in info:
+        return bool(info["is_success"])
+    if "event" in info:
+        return bool(info["event"] == "goal")
+    return None

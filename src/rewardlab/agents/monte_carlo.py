@@ -8,10 +8,10 @@ from collections.abc import Callable
 import numpy as np
 
 from rewardlab.agents.config import TDConfig
-from rewardlab.agents.exploration import epsilon_per_episode
 from rewardlab.agents.result import TrainResult
-from rewardlab.agents.runner import pick_backend, training_rng
+from rewardlab.agents.runner import learner_settings, pick_backend, training_rng
 from rewardlab.engine import kernel
+from rewardlab.engine.arrays import as_lists, world_arrays
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import ConfigError
 from rewardlab.limits import step_cap
@@ -48,50 +48,42 @@ def monte_carlo(
             "Monte Carlo runs in Python only; use --backend auto or python", field="backend"
         )
     rng = training_rng(seed)
-    n_actions, n_outcomes = mdp.n_actions, mdp.n_outcomes
+    n_actions = mdp.n_actions
+    world = as_lists(world_arrays(mdp))
+    settings = learner_settings(-1, config, step_cap(config.max_steps, mdp.max_steps))
     q = [config.q_init] * (mdp.n_states * n_actions)
-    next_state = mdp.next_state.ravel().tolist()
-    cum_prob = np.cumsum(mdp.prob, axis=2).ravel().tolist()
-    reward = mdp.reward.ravel().tolist()
-    terminated = mdp.terminated.ravel().tolist()
-    goal = mdp.goal.ravel().tolist()
-    start_cum = np.cumsum(mdp.start).tolist()
-    buf, cursor = [0.0] * kernel.RNG_BLOCK, [kernel.RNG_BLOCK]
-    epsilons = epsilon_per_episode(config)
+    buf, at = [0.0] * kernel.RNG_BLOCK, kernel.RNG_BLOCK
+    low = kernel.RNG_BLOCK - kernel.DRAWS_PER_STEP
     n = config.episodes
     returns, lengths = np.zeros(n), np.zeros(n, dtype=np.int64)
     successes, explored = np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
-    softmax = config.schedule == "softmax"
-    cap = step_cap(config.max_steps, mdp.max_steps)
     started = time.perf_counter()
     for episode in range(n):
-        u = kernel.uniform(buf, cursor, rng)
-        state = next(s for s, c in enumerate(start_cum) if u < c or s == len(start_cum) - 1)
+        if at > low:
+            at = kernel.top_up(buf, at, rng)
+        state, at = kernel.draw_start(world.start_state, world.start_cum, world.n_states, buf, at)
         visited: list[tuple[int, float]] = []
-        for _ in range(cap):
-            action, was_explored = kernel.choose(
+        for _ in range(settings.max_steps):
+            if at > low:
+                at = kernel.top_up(buf, at, rng)
+            action, was_explored, at = kernel.pick_action(
                 q,
                 state * n_actions,
                 n_actions,
-                float(epsilons[episode]),
-                softmax,
-                config.temperature,
+                settings.epsilons[episode],
+                settings.softmax,
+                settings.temperature,
                 buf,
-                cursor,
-                rng,
+                at,
             )
             explored[episode] += was_explored
-            outcome = (state * n_actions + action) * n_outcomes
-            k = 0
-            if n_outcomes > 1:
-                u = kernel.uniform(buf, cursor, rng)
-                while k < n_outcomes - 1 and u >= cum_prob[outcome + k]:
-                    k += 1
-            visited.append((state * n_actions + action, reward[outcome + k]))
-            if terminated[outcome + k]:
-                successes[episode] = goal[outcome + k]
+            outcome = (state * n_actions + action) * world.n_outcomes
+            k, at = kernel.draw_outcome(world.cum_prob, outcome, world.n_outcomes, buf, at)
+            visited.append((state * n_actions + action, world.reward[outcome + k]))
+            if world.terminated[outcome + k]:
+                successes[episode] = world.goal[outcome + k]
                 break
-            state = next_state[outcome + k]
+            state = world.next_state[outcome + k]
         g = 0.0
         first_visit_returns: dict[int, float] = {}
         for index, r in reversed(visited):
@@ -112,7 +104,7 @@ def monte_carlo(
         q=np.asarray(q).reshape(mdp.n_states, n_actions),
         returns=returns,
         lengths=lengths,
-        epsilons=epsilons,
+        epsilons=np.asarray(settings.epsilons, dtype=np.float64),
         successes=successes,
         explored=explored,
         mdp=mdp,

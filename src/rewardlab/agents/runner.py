@@ -10,8 +10,11 @@ import numpy as np
 
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.exploration import epsilon_per_episode
+from rewardlab.agents.learners import Learner
 from rewardlab.agents.result import TrainResult
+from rewardlab.checks import whole
 from rewardlab.engine import kernel
+from rewardlab.engine.arrays import as_lists, run_arrays, world_arrays
 from rewardlab.envs.mdp import Event, TabularMDP
 from rewardlab.errors import ConfigError
 from rewardlab.limits import step_cap
@@ -43,55 +46,24 @@ def pick_backend(backend: str, mdp: TabularMDP, config: TDConfig) -> str:
     return "numba" if big and numba_available() else "python"
 
 
-def kernel_inputs(
-    algo: int, mdp: TabularMDP, config: TDConfig, rng: np.random.Generator, trace: int
-) -> dict[str, Any]:
-    """Every argument of :func:`rewardlab.engine.kernel.td_kernel`, as NumPy arrays and scalars."""
-    n_pairs = mdp.n_states * mdp.n_actions
-    n = config.episodes
-    q = np.full(n_pairs * (3 if algo == kernel.DOUBLE_Q else 1), config.q_init)
-    if algo == kernel.DOUBLE_Q:
-        q[2 * n_pairs :] = 2 * config.q_init
-    return {
-        "algo": algo,
-        "next_state": mdp.next_state.ravel(),
-        "cum_prob": np.cumsum(mdp.prob, axis=2).ravel(),
-        "reward": mdp.reward.ravel(),
-        "terminated": mdp.terminated.ravel(),
-        "goal": mdp.goal.ravel(),
-        "n_states": mdp.n_states,
-        "n_actions": mdp.n_actions,
-        "n_outcomes": mdp.n_outcomes,
-        "start_state": mdp.start_state if mdp.start.max() == 1.0 else -1,
-        "start_cum": np.cumsum(mdp.start),
-        "q": q,
-        "epsilons": epsilon_per_episode(config),
-        "softmax": config.schedule == "softmax",
-        "temperature": config.temperature,
-        "alpha": config.alpha,
-        "gamma": config.gamma,
-        "max_steps": step_cap(config.max_steps, mdp.max_steps),
-        "buf": np.zeros(kernel.RNG_BLOCK),
-        "at": kernel.RNG_BLOCK,
-        "rng": rng,
-        "returns": np.zeros(n),
-        "lengths": np.zeros(n, dtype=np.int64),
-        "successes": np.zeros(n, dtype=np.bool_),
-        "explored": np.zeros(n, dtype=np.int64),
-        "trace_ints": np.zeros(trace * kernel.TRACE_INTS, dtype=np.int64),
-        "trace_floats": np.zeros(trace * kernel.TRACE_FLOATS),
-        "first_episode": 0,
-    }
+def learner_settings(code: int, config: TDConfig, max_steps: int) -> kernel.LearnerSettings:
+    """The kernel's view of a learner: its code, one ε per episode and the hyper-parameters."""
+    return kernel.LearnerSettings(
+        algo=code,
+        epsilons=epsilon_per_episode(config),
+        softmax=config.schedule == "softmax",
+        temperature=float(config.temperature),
+        alpha=float(config.alpha),
+        gamma=float(config.gamma),
+        max_steps=max_steps,
+    )
 
 
-PER_EPISODE = ("epsilons", "returns", "lengths", "successes", "explored")
-"""Kernel inputs with one entry per episode: these are cut into chunks for progress reports."""
 PROGRESS_CHUNKS = 100
 
 
 def run_td(
-    algo: int,
-    name: str,
+    learner: Learner,
     mdp: TabularMDP,
     config: TDConfig,
     *,
@@ -100,89 +72,73 @@ def run_td(
     trace: int = 0,
     progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
-    """Train one of the TD learners of :mod:`rewardlab.engine.kernel` on ``mdp``.
+    """Train one of the TD learners of the learner table on ``mdp`` with the kernel.
 
     ``seconds`` times the training loop only: the numba kernel is compiled (or loaded
     from numba's cache) before the clock starts. With ``progress``, the episodes run in
     about a hundred chunks and ``progress(done, total)`` is called after each; the
     kernel hands back its place in the random stream, so the result is the same bytes.
     """
+    assert learner.kernel is not None, f"{learner.name} has no TD kernel"
     engine = pick_backend(backend, mdp, config)
     rng = training_rng(seed)
-    if isinstance(trace, bool) or not isinstance(trace, int) or trace < 0:
-        raise ConfigError(f"trace must be a whole number ≥ 0, got {trace!r}", field="trace")
-    inputs = kernel_inputs(algo, mdp, config, rng, trace)
+    whole(trace, "trace", 0)
+    world = world_arrays(mdp)
+    cap = step_cap(config.max_steps, mdp.max_steps)
+    settings = learner_settings(learner.kernel, config, cap)
+    run = run_arrays(
+        learner.kernel,
+        mdp.n_states,
+        mdp.n_actions,
+        config.episodes,
+        q_init=config.q_init,
+        trace=trace,
+    )
     if engine == "python":
-        # CPython indexes lists several times faster than NumPy arrays.
-        inputs = {
-            key: value.tolist() if isinstance(value, np.ndarray) else value
-            for key, value in inputs.items()
-        }
-        run: Any = kernel.td_kernel
+        world, settings, run = as_lists(world), as_lists(settings), as_lists(run)
+        td_kernel: Any = kernel.td_kernel
     else:
         from rewardlab.engine import numba_td_kernel
 
-        run = numba_td_kernel()
+        td_kernel = numba_td_kernel()
+    episodes = config.episodes
+    # Without anyone watching, one call runs everything; else about a hundred chunks.
+    size = episodes if progress is None else max(1, -(-episodes // PROGRESS_CHUNKS))
+    recorded, at = 0, kernel.RNG_BLOCK
     started = time.perf_counter()
-    recorded = _run_in_chunks(run, inputs, config.episodes, progress)
+    for first in range(0, episodes, size):
+        last = min(episodes, first + size)
+        recorded, at = td_kernel(world, settings, run, rng, at, first, last, recorded)
+        if progress is not None:
+            progress(last, episodes)
     seconds = time.perf_counter() - started
     n_states, n_actions = mdp.n_states, mdp.n_actions
-    tables = np.asarray(inputs["q"], dtype=np.float64).reshape(-1, n_states, n_actions)
+    tables = np.asarray(run.q, dtype=np.float64).reshape(-1, n_states, n_actions)
     # Double Q's estimate is the mean of its two tables (the third one is their sum).
-    q = tables[0] if algo != kernel.DOUBLE_Q else (tables[0] + tables[1]) / 2
+    q = tables[0] if learner.kernel != kernel.DOUBLE_Q else (tables[0] + tables[1]) / 2
     return TrainResult(
-        algo=name,
+        algo=learner.name,
         config=config,
         seed=int(seed),
         backend=engine,
         seconds=seconds,
         q=q,
-        returns=np.asarray(inputs["returns"], dtype=np.float64),
-        lengths=np.asarray(inputs["lengths"], dtype=np.int64),
-        epsilons=np.asarray(inputs["epsilons"], dtype=np.float64),
-        successes=np.asarray(inputs["successes"], dtype=np.bool_),
-        explored=np.asarray(inputs["explored"], dtype=np.int64),
+        returns=np.asarray(run.returns, dtype=np.float64),
+        lengths=np.asarray(run.lengths, dtype=np.int64),
+        epsilons=np.asarray(settings.epsilons, dtype=np.float64),
+        successes=np.asarray(run.successes, dtype=np.bool_),
+        explored=np.asarray(run.explored, dtype=np.int64),
         mdp=mdp,
         env_name=mdp.name,
-        trace=_trace_records(mdp, inputs, int(recorded), config),
+        trace=_trace_records(mdp, run, int(recorded), config),
     )
 
 
-def _run_in_chunks(
-    run: Any, inputs: dict[str, Any], episodes: int, progress: Callable[[int, int], None] | None
-) -> int:
-    """Run the kernel over all episodes, in chunks when someone is watching the progress."""
-    if progress is None:
-        recorded, _ = run(**inputs)
-        return int(recorded)
-    size = max(1, -(-episodes // PROGRESS_CHUNKS))
-    recorded = 0
-    for start in range(0, episodes, size):
-        stop = min(episodes, start + size)
-        chunk = dict(inputs, first_episode=start)
-        for key in PER_EPISODE:
-            chunk[key] = inputs[key][start:stop]
-        # Later chunks record into what is left of the trace buffers.
-        chunk["trace_ints"] = inputs["trace_ints"][recorded * kernel.TRACE_INTS :]
-        chunk["trace_floats"] = inputs["trace_floats"][recorded * kernel.TRACE_FLOATS :]
-        added, inputs["at"] = run(**chunk)
-        # Python lists are sliced by copy (NumPy arrays by view): write the chunk back.
-        for key in (*PER_EPISODE, "trace_ints", "trace_floats"):
-            offset = {
-                "trace_ints": recorded * kernel.TRACE_INTS,
-                "trace_floats": recorded * kernel.TRACE_FLOATS,
-            }.get(key, start)
-            inputs[key][offset : offset + len(chunk[key])] = chunk[key]
-        recorded += int(added)
-        progress(stop, episodes)
-    return recorded
-
-
 def _trace_records(
-    mdp: TabularMDP, arrays: dict[str, Any], recorded: int, config: TDConfig
+    mdp: TabularMDP, run: kernel.RunArrays, recorded: int, config: TDConfig
 ) -> list[dict[str, Any]]:
-    ints = np.asarray(arrays["trace_ints"], dtype=np.int64).reshape(-1, kernel.TRACE_INTS)
-    floats = np.asarray(arrays["trace_floats"], dtype=np.float64).reshape(-1, kernel.TRACE_FLOATS)
+    ints = np.asarray(run.trace_ints, dtype=np.int64).reshape(-1, kernel.TRACE_INTS)
+    floats = np.asarray(run.trace_floats, dtype=np.float64).reshape(-1, kernel.TRACE_FLOATS)
     records = []
     for row in range(recorded):
         episode, step, state, action, next_state, ended, explored, k = (int(x) for x in ints[row])

@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from rewardlab.agents.config import TDConfig, algorithm_name
+from rewardlab.agents.config import TDConfig
+from rewardlab.agents.learners import learner
 from rewardlab.agents.result import TrainResult
 from rewardlab.envs.convert import as_mdp, has_model
 
@@ -36,7 +37,8 @@ def train(
             with discrete spaces. Envs with a known model (ours, or toy-text ones with a
             ``P`` table such as FrozenLake, CliffWalking, Taxi) run on the fast kernels;
             any other discrete env trains through its own ``env.step`` loop.
-        algo: ``q_learning``, ``sarsa``, ``expected_sarsa``, ``double_q`` or ``monte_carlo``.
+        algo: a learner of the learner table (:mod:`rewardlab.agents.learners`), in any
+            of its spellings: ``q_learning``, ``Q-learning``, ``sarsa``, ``double-q``, …
         episodes, alpha, gamma, epsilon, schedule, epsilon_min, decay_fraction,
             temperature, max_steps, q_init: see :class:`TDConfig`.
         seed: the same seed gives a bit-identical result; no global random state is used.
@@ -51,7 +53,7 @@ def train(
     Raises:
         ConfigError: a hyper-parameter out of range, or an unknown algorithm or backend.
     """
-    name = algorithm_name(algo)
+    chosen = learner(algo)
     config = TDConfig(
         episodes=episodes,
         alpha=alpha,
@@ -74,17 +76,17 @@ def train(
     if not has_model(env) and world is None and not _is_mdp(env):
         from rewardlab.agents.gym_loop import train_by_stepping
 
-        return train_by_stepping(env, name, config, seed=seed, progress=progress)
+        return train_by_stepping(env, chosen, config, seed=seed, progress=progress)
     mdp = as_mdp(env)
-    if name == "monte_carlo":
+    if chosen.kernel is None:
         from rewardlab.agents.monte_carlo import monte_carlo
 
         result = monte_carlo(mdp, config, seed=seed, backend=backend, progress=progress)
     else:
-        from rewardlab.agents import LEARNERS
+        from rewardlab.agents.runner import run_td
 
-        result = LEARNERS[name](
-            mdp, config, seed=seed, backend=backend, trace=trace, progress=progress
+        result = run_td(
+            chosen, mdp, config, seed=seed, backend=backend, trace=trace, progress=progress
         )
     if world is None and hasattr(getattr(env, "unwrapped", None), "world"):
         world = env.unwrapped.world

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from rewardlab.agents.config import algorithm_name
+from rewardlab.agents.learners import algorithm_name
 from rewardlab.batch.parallel import check_workers
 from rewardlab.errors import ConfigError
 

@@ -1,7 +1,10 @@
-"""The numba fast path: the same kernels as :mod:`rewardlab.engine.kernel`, compiled.
+"""The engine: the TD kernel's one source (:mod:`~rewardlab.engine.kernel`) and its two engines.
 
-Importing this package does not import numba; the kernels compile on first use (and
-numba's disk cache makes that a load, not a compile, in every later process).
+It sits below the learners (:mod:`rewardlab.agents`) and knows nothing of them: it takes
+a model's arrays, a learner's settings and the arrays to write. CPython runs the source
+on lists; numba compiles the same source (:mod:`~rewardlab.engine.compile`). Importing
+this package does not import numba; the kernel compiles on first use (and numba's disk
+cache makes that a load, not a compile, in every later process).
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ def numba_td_kernel() -> Any:
     from rewardlab.engine.compile import compile_kernel
 
     run = compile_kernel()
-    run(**_tiny_inputs())
+    run(*_tiny_inputs())
     _warm_up_seconds.append(time.perf_counter() - started)
     return run
 
@@ -40,13 +43,12 @@ def warm_up_seconds() -> float:
     return _warm_up_seconds[0]
 
 
-def _tiny_inputs() -> dict[str, Any]:
-    """Inputs typed exactly like a real run's (so numba compiles the signature real runs use)."""
+def _tiny_inputs() -> tuple[Any, ...]:
+    """Arguments typed exactly like a real run's (so numba compiles the signature real runs use)."""
     import numpy as np
 
-    from rewardlab.agents.config import TDConfig
-    from rewardlab.agents.runner import kernel_inputs, training_rng
-    from rewardlab.engine import kernel
+    from rewardlab.engine.arrays import run_arrays, world_arrays
+    from rewardlab.engine.kernel import Q_LEARNING, RNG_BLOCK, LearnerSettings
     from rewardlab.envs.mdp import TabularMDP
 
     mdp = TabularMDP(
@@ -56,7 +58,10 @@ def _tiny_inputs() -> dict[str, Any]:
         terminated=np.ones((2, 1, 1), dtype=bool),
         start=np.array([1.0, 0.0]),
     )
-    return kernel_inputs(kernel.Q_LEARNING, mdp, TDConfig(episodes=1), training_rng(0), 1)
+    learner = LearnerSettings(Q_LEARNING, np.zeros(1), False, 1.0, 0.1, 0.9, 100)
+    run = run_arrays(Q_LEARNING, 2, 1, 1, q_init=0.0, trace=1)
+    rng = np.random.default_rng(0)
+    return world_arrays(mdp), learner, run, rng, RNG_BLOCK, 0, 1, 0
 
 
 __all__ = ["numba_available", "numba_td_kernel", "warm_up_seconds"]

@@ -22,7 +22,15 @@ import numba
 
 from rewardlab.engine import kernel
 
-HELPERS = ("best_value", "pick_greedy", "pick_action", "expected_value")
+HELPERS = (
+    "best_value",
+    "pick_greedy",
+    "pick_action",
+    "expected_value",
+    "draw_start",
+    "draw_outcome",
+    "td_update",
+)
 """In dependency order: each is compiled after the helpers it calls."""
 
 

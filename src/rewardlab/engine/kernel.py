@@ -15,12 +15,78 @@ numbers are used in exactly the generator's order, so both engines consume one s
 The helpers take ``at`` and hand back the advanced position: numba keeps it in a
 register, and passing the generator or a one-element cursor array into every helper made
 the compiled loop several times slower (measured: about 13 M against 60 M steps/s).
+
+Each rule is written once, here: the start draw (:func:`draw_start`), the outcome draw
+(:func:`draw_outcome`), the behaviour policy (:func:`pick_action`) and the update with
+each learner's target (:func:`td_update`). :func:`td_kernel` runs whole episodes on a
+model; the ``env.step`` loop (:mod:`rewardlab.agents.gym_loop`) and Monte Carlo
+(:mod:`rewardlab.agents.monte_carlo`) call the same helpers step by step.
+
+The kernel's inputs come in three groups (docs/architecture.md, "The engine"):
+:class:`WorldArrays` (the model, read only), :class:`LearnerSettings` (the algorithm and
+its hyper-parameters, with one ε per episode) and :class:`RunArrays` (the Q-table, the
+per-episode curves, the trace and the random block, all written in place).
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, NamedTuple
+
+
+class WorldArrays(NamedTuple):
+    """The model as flat sequences, index ``(s * n_actions + a) * n_outcomes + k``."""
+
+    next_state: Any
+    cum_prob: Any
+    """Cumulative outcome probabilities per (s, a): an outcome is drawn by one uniform."""
+    reward: Any
+    terminated: Any
+    goal: Any
+    """Whether each outcome ends the episode at a goal (``TabularMDP.goal``)."""
+    n_states: int
+    n_actions: int
+    n_outcomes: int
+    start_state: int
+    """The start state, or −1 when it is drawn from ``start_cum`` each episode."""
+    start_cum: Any
+
+
+class LearnerSettings(NamedTuple):
+    """Which learner runs, and with which hyper-parameters."""
+
+    algo: int
+    """:data:`Q_LEARNING`, :data:`SARSA`, :data:`EXPECTED_SARSA` or :data:`DOUBLE_Q`."""
+    epsilons: Any
+    """The ε of every episode of the run."""
+    softmax: bool
+    temperature: float
+    alpha: float
+    gamma: float
+    max_steps: int
+
+
+class RunArrays(NamedTuple):
+    """Everything a run writes: the Q-table, one entry per episode, the trace, the random block.
+
+    ``q`` is flat, ``n_states * n_actions`` long; for Double Q it holds three such tables
+    one after another, Q_A, Q_B and their sum (which the behaviour policy reads), and the
+    tables are addressed by offset rather than by swapping arrays, which numba compiles
+    into a much slower loop.
+    """
+
+    q: Any
+    returns: Any
+    lengths: Any
+    successes: Any
+    explored: Any
+    trace_ints: Any
+    """:data:`TRACE_INTS` integers per recorded update."""
+    trace_floats: Any
+    """:data:`TRACE_FLOATS` numbers per recorded update."""
+    buf: Any
+    """The block of uniforms (see the module docstring)."""
+
 
 Q_LEARNING = 0
 SARSA = 1
@@ -150,108 +216,136 @@ def expected_value(
     return epsilon * (mean / n_actions) + (1.0 - epsilon) * top
 
 
-def uniform(buf: Any, cursor: Any, rng: Any) -> float:
-    """The next uniform, for step-by-step loops outside the kernel (``cursor[0]`` is ``at``)."""
-    if cursor[0] == len(buf):
-        cursor[0] = top_up(buf, cursor[0], rng)
-    u = buf[cursor[0]]
-    cursor[0] += 1
-    return u  # type: ignore[no-any-return]
+def draw_start(
+    start_state: int, start_cum: Any, n_states: int, buf: Any, at: int
+) -> tuple[int, int]:
+    """The episode's first state: ``start_state``, or drawn from ``start_cum`` when it is −1."""
+    if start_state >= 0:
+        return start_state, at
+    u = buf[at]
+    at += 1
+    state = 0
+    while state < n_states - 1 and u >= start_cum[state]:
+        state += 1
+    return state, at
 
 
-def greedy(q: Any, base: int, n_actions: int, buf: Any, cursor: Any, rng: Any) -> int:
-    """:func:`pick_greedy` for step-by-step loops outside the kernel."""
-    if cursor[0] > len(buf) - DRAWS_PER_STEP:
-        cursor[0] = top_up(buf, cursor[0], rng)
-    action, cursor[0] = pick_greedy(q, base, n_actions, buf, cursor[0])
-    return action
+def draw_outcome(
+    cum_prob: Any, outcome: int, n_outcomes: int, buf: Any, at: int
+) -> tuple[int, int]:
+    """Which outcome ``k`` a move has (no uniform is drawn when there is only one)."""
+    k = 0
+    if n_outcomes > 1:
+        u = buf[at]
+        at += 1
+        while k < n_outcomes - 1 and u >= cum_prob[outcome + k]:
+            k += 1
+    return k, at
 
 
-def choose(
+def td_update(
+    algo: int,
     q: Any,
-    base: int,
+    n_pairs: int,
+    index: int,
+    r: float,
+    ended: bool,
+    next_base: int,
     n_actions: int,
     epsilon: float,
     softmax: bool,
     temperature: float,
+    alpha: float,
+    gamma: float,
     buf: Any,
-    cursor: Any,
-    rng: Any,
-) -> tuple[int, int]:
-    """:func:`pick_action` for step-by-step loops outside the kernel: ``(action, explored)``."""
-    if cursor[0] > len(buf) - DRAWS_PER_STEP:
-        cursor[0] = top_up(buf, cursor[0], rng)
-    action, explored, cursor[0] = pick_action(
-        q, base, n_actions, epsilon, softmax, temperature, buf, cursor[0]
-    )
-    return action, explored
+    at: int,
+) -> tuple[float, float, float, float, int, int, int]:
+    """One TD update of ``Q(s, a)`` (``index = s * n_actions + a``) after reward ``r``.
+
+    ``Q(s,a) ← Q(s,a) + α [r + γ·future − Q(s,a)]``; only ``future`` differs between
+    the learners: ``max_a' Q(s',a')`` (Q-learning), ``Q(s',a')`` for the action actually
+    taken next (SARSA, which chooses that action here), ``Σ π(a'|s') Q(s',a')`` (Expected
+    SARSA), or the other table's value of this table's best action (Double Q, which
+    updates one of its two tables, picked by a fair coin). After a terminal step there is
+    no future. ``next_base`` is ``s' * n_actions``.
+
+    Returns ``(old_q, future, target, new_q, next_action, next_explored, at)``;
+    ``next_action`` is SARSA's chosen next action, −1 for the others.
+    """
+    next_action = -1
+    next_explored = 0
+    table = 0
+    if algo == DOUBLE_Q:
+        if buf[at] >= 0.5:
+            table = n_pairs
+        at += 1
+    if ended:
+        future = 0.0
+    elif algo == Q_LEARNING:
+        future = best_value(q, next_base, n_actions)
+    elif algo == SARSA:
+        next_action, next_explored, at = pick_action(
+            q, next_base, n_actions, epsilon, softmax, temperature, buf, at
+        )
+        future = q[next_base + next_action]
+    elif algo == EXPECTED_SARSA:
+        future = expected_value(q, next_base, n_actions, epsilon, softmax, temperature)
+    else:
+        # Double Q: this table picks the best next action, the other one values it.
+        best_next, at = pick_greedy(q, table + next_base, n_actions, buf, at)
+        future = q[n_pairs - table + next_base + best_next]
+    target = r if ended else r + gamma * future
+    old = q[table + index]
+    new = old + alpha * (target - old)
+    q[table + index] = new
+    if algo == DOUBLE_Q:
+        q[2 * n_pairs + index] = q[index] + q[n_pairs + index]
+    return old, future, target, new, next_action, next_explored, at
 
 
 def td_kernel(
-    algo: int,
-    next_state: Any,
-    cum_prob: Any,
-    reward: Any,
-    terminated: Any,
-    goal: Any,
-    n_states: int,
-    n_actions: int,
-    n_outcomes: int,
-    start_state: int,
-    start_cum: Any,
-    q: Any,
-    epsilons: Any,
-    softmax: bool,
-    temperature: float,
-    alpha: float,
-    gamma: float,
-    max_steps: int,
-    buf: Any,
-    at: int,
+    world: WorldArrays,
+    learner: LearnerSettings,
+    run: RunArrays,
     rng: Any,
-    returns: Any,
-    lengths: Any,
-    successes: Any,
-    explored: Any,
-    trace_ints: Any,
-    trace_floats: Any,
-    first_episode: int,
+    at: int,
+    first: int,
+    last: int,
+    recorded: int,
 ) -> tuple[int, int]:
-    """Train for ``len(epsilons)`` episodes, updating ``q`` in place.
+    """Train episodes ``first`` to ``last − 1`` of a run, writing ``run`` in place.
 
-    The update of every algorithm is ``Q(s,a) ← Q(s,a) + α [r + γ·future − Q(s,a)]``;
-    only ``future`` differs: ``max_a' Q(s',a')`` (Q-learning), ``Q(s',a')`` for the action
-    actually taken next (SARSA), ``Σ π(a'|s') Q(s',a')`` (Expected SARSA), or the other
-    table's value of this table's best action (Double Q, which updates one of its two
-    tables at random). After a terminal step there is no future.
-
-    ``q`` is flat, ``n_states * n_actions`` long; for Double Q it holds three such tables
-    one after another, Q_A, Q_B and their sum (which the behaviour policy reads), and the
-    tables are addressed by offset rather than by swapping arrays, which numba compiles
-    into a much slower loop. Per-episode results go to ``returns``, ``lengths``,
-    ``successes`` and ``explored``; the first updates are recorded in
-    ``trace_ints``/``trace_floats``. Returns how many updates were recorded and the
-    position ``at`` in the random block, so that a long run can be done in chunks
-    (numbered from ``first_episode``) that add up to exactly the same run.
+    Each step: the behaviour policy picks an action (:func:`pick_action`), the model
+    draws its outcome (:func:`draw_outcome`) and :func:`td_update` moves ``Q(s, a)``
+    toward the learner's target. Per-episode results go to ``run.returns``, ``lengths``,
+    ``successes`` (the episode ended at a goal) and ``explored``; updates are recorded
+    in ``run.trace_ints``/``trace_floats`` while there is room, after the ``recorded``
+    already there. Returns the new ``recorded`` and the position ``at`` in the random
+    block, so a long run can be done in chunks that add up to exactly the same run.
     """
+    (
+        next_state,
+        cum_prob,
+        reward,
+        terminated,
+        goal,
+        n_states,
+        n_actions,
+        n_outcomes,
+        start_state,
+        start_cum,
+    ) = world
+    algo, epsilons, softmax, temperature, alpha, gamma, max_steps = learner
+    q, returns, lengths, successes, explored, trace_ints, trace_floats, buf = run
     n_pairs = n_states * n_actions
-    block = len(buf)
-    low = block - DRAWS_PER_STEP
+    low = len(buf) - DRAWS_PER_STEP
     trace_capacity = len(trace_ints) // TRACE_INTS
-    recorded = 0
     behaviour = 2 * n_pairs if algo == DOUBLE_Q else 0
-    for episode in range(len(epsilons)):
+    for episode in range(first, last):
         epsilon = epsilons[episode]
-        if start_state >= 0:
-            state = start_state
-        else:
-            if at == block:
-                at = top_up(buf, at, rng)
-            u = buf[at]
-            at += 1
-            state = 0
-            while state < n_states - 1 and u >= start_cum[state]:
-                state += 1
+        if at > low:
+            at = top_up(buf, at, rng)
+        state, at = draw_start(start_state, start_cum, n_states, buf, at)
         action = -1
         was_explored = 0
         total = 0.0
@@ -277,48 +371,33 @@ def td_kernel(
             outcome = index * n_outcomes
             k = 0
             if n_outcomes > 1:
-                u = buf[at]
-                at += 1
-                while k < n_outcomes - 1 and u >= cum_prob[outcome + k]:
-                    k += 1
+                # Checked here as well as inside: CPython saves a call per deterministic step.
+                k, at = draw_outcome(cum_prob, outcome, n_outcomes, buf, at)
             following = next_state[outcome + k]
             r = reward[outcome + k]
             ended = terminated[outcome + k]
             total += r
             steps += 1
-            next_base = following * n_actions
-            next_action = -1
-            next_explored = 0
-            table = 0
-            if algo == DOUBLE_Q:
-                # A fair coin says which of the two tables this step updates.
-                if buf[at] >= 0.5:
-                    table = n_pairs
-                at += 1
-            if ended:
-                future = 0.0
-            elif algo == Q_LEARNING:
-                future = best_value(q, next_base, n_actions)
-            elif algo == SARSA:
-                next_action, next_explored, at = pick_action(
-                    q, next_base, n_actions, epsilon, softmax, temperature, buf, at
-                )
-                future = q[next_base + next_action]
-            elif algo == EXPECTED_SARSA:
-                future = expected_value(q, next_base, n_actions, epsilon, softmax, temperature)
-            else:
-                # Double Q: this table picks the best next action, the other one values it.
-                best_next, at = pick_greedy(q, table + next_base, n_actions, buf, at)
-                future = q[n_pairs - table + next_base + best_next]
-            target = r if ended else r + gamma * future
-            old = q[table + index]
-            new = old + alpha * (target - old)
-            q[table + index] = new
-            if algo == DOUBLE_Q:
-                q[behaviour + index] = q[index] + q[n_pairs + index]
+            old, future, target, new, next_action, next_explored, at = td_update(
+                algo,
+                q,
+                n_pairs,
+                index,
+                r,
+                ended,
+                following * n_actions,
+                n_actions,
+                epsilon,
+                softmax,
+                temperature,
+                alpha,
+                gamma,
+                buf,
+                at,
+            )
             if recorded < trace_capacity:
                 at_int = recorded * TRACE_INTS
-                trace_ints[at_int] = first_episode + episode
+                trace_ints[at_int] = episode
                 trace_ints[at_int + 1] = steps - 1
                 trace_ints[at_int + 2] = state
                 trace_ints[at_int + 3] = action
