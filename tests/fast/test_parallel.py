@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from rewardlab import train
-from rewardlab.errors import ConfigError
 from rewardlab.batch.parallel import check_workers, parse_seed_range, train_many
+from rewardlab.errors import ConfigError
 
 
 def test_parse_seed_range() -> None:

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from rewardlab.batch.sweep import parse_grid, sweep
 from rewardlab.cli import app
 from rewardlab.errors import ConfigError
-from rewardlab.batch.sweep import parse_grid, sweep
 
 
 def test_a_sweep_has_one_row_per_run_in_order() -> None:

@@ -130,14 +130,12 @@ class TrainResult:
             for state in range(len(self.q))
         ]
 
-    def to_dict(self, *, evaluation_episodes: int = 100) -> dict[str, Any]:
-        """The one JSON form of a run (CLI ``--json``, ``POST /api/train``, run files).
+    def header(self) -> dict[str, Any]:
+        """What the run was and what it cost: the fields every JSON form of runs starts with.
 
-        The fields are listed in docs/architecture.md ("JSON shapes"). ``path`` is the
-        list of states the greedy walk visits and ``rollout`` the whole walk; both, with
-        ``evaluation`` and ``success_rate``, are null when the run has no model.
+        :meth:`to_dict`, the many-seed summary and the sweep's rows all begin with these.
         """
-        payload: dict[str, Any] = {
+        return {
             "env": self.env_name,
             "algo": self.algo,
             "seed": self.seed,
@@ -146,6 +144,17 @@ class TrainResult:
             "steps": self.steps,
             "episodes": len(self.returns),
             "config": self.config.as_dict(),
+        }
+
+    def to_dict(self, *, evaluation_episodes: int = 100) -> dict[str, Any]:
+        """The one JSON form of a run (CLI ``--json``, ``POST /api/train``, run files).
+
+        The fields are listed in docs/architecture.md ("JSON shapes"). ``path`` is the
+        list of states the greedy walk visits and ``rollout`` the whole walk; both, with
+        ``evaluation`` and ``success_rate``, are null when the run has no model.
+        """
+        payload: dict[str, Any] = {
+            **self.header(),
             "q": self.q.tolist(),
             "v": self.values().tolist(),
             "policy": self.policy,

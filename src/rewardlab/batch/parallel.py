@@ -119,14 +119,16 @@ class ManyResult:
         return sum(r.steps for r in self.results)
 
     def summary(self) -> dict[str, Any]:
-        """The batch in JSON-ready numbers: curves' mean and spread, speed, verdicts."""
+        """The batch in JSON-ready numbers: curves' mean and spread, speed, verdicts.
+
+        It starts with the fields its runs share from :meth:`TrainResult.header`.
+        """
         first = self.results[0]
         success = np.stack([r.successes for r in self.results]).mean(axis=0)
         optimal = [r.optimal for r in self.results]
+        shared = first.header()
         return {
-            "env": first.env_name,
-            "algo": first.algo,
-            "config": first.config.as_dict(),
+            **{key: shared[key] for key in ("env", "algo", "episodes", "config")},
             "seeds": self.seeds,
             "backends": sorted({r.backend for r in self.results}),
             "workers": self.workers,

@@ -171,17 +171,16 @@ def _run(env: Any, task: Task, fixed: Any) -> tuple[dict[str, Any], Any]:
     settings: dict[str, Any] = {**fixed, **dict(task.params)}
     result = train(env, algo=task.algo, seed=task.seed, **settings)
     tail = max(1, int(len(result.returns) * TAIL))
+    header = result.header()
     row = {
-        "algo": task.algo,
+        "algo": header["algo"],
         **dict(task.params),
-        "seed": task.seed,
-        "episodes": len(result.returns),
+        "seed": header["seed"],
+        "episodes": header["episodes"],
         "final_return": float(result.returns[-tail:].mean()),
         "final_success": float(result.successes[-tail:].mean()),
         "optimal": result.optimal,
-        "steps": result.steps,
-        "seconds": result.seconds,
-        "backend": result.backend,
+        **{key: header[key] for key in ("steps", "seconds", "backend")},
     }
     return row, result.returns
 

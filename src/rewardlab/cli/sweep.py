@@ -7,15 +7,17 @@ from typing import Annotated, Any
 
 import typer
 
+from rewardlab.agents.learners import ALGORITHMS
 from rewardlab.cli._common import JsonFlag, MapOption, console, print_json
 from rewardlab.cli.plot import check_folder
+from rewardlab.cli.train import ALGORITHM_CHOICES
 
 
 def sweep(
     map_name: MapOption = "chapter",
     algo: Annotated[
         list[str] | None,
-        typer.Option("--algo", help="A learner; repeat for several (default q_learning)."),
+        typer.Option("--algo", help=f"A learner ({ALGORITHM_CHOICES}); repeat for several."),
     ] = None,
     grid: Annotated[
         list[str] | None,
@@ -46,7 +48,7 @@ def sweep(
         check_folder(out, "--out", "sweep.csv, sweep.json and sweep.png")
     result = run_sweep(
         map_name,
-        algos=algo or ["q_learning"],
+        algos=algo or [ALGORITHMS[0]],
         grid=parse_grid(grid or []),
         seeds=parse_seed_range(seeds),
         executor=backend,

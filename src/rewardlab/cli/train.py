@@ -9,9 +9,12 @@ from typing import IO, Annotated, Any
 
 import typer
 
+from rewardlab.agents.learners import LEARNERS
 from rewardlab.cli._common import GammaOption, JsonFlag, SeedOption, console, print_json
 from rewardlab.cli.plot import check_folder
 from rewardlab.errors import ConfigError
+
+ALGORITHM_CHOICES = ", ".join(learner.cli_name for learner in LEARNERS.values())
 
 MAX_Q_ROWS = 40
 """Q-table rows printed in the terminal; ``--json`` or ``--export`` give all of them."""
@@ -71,7 +74,7 @@ def train(
     ] = None,
     algo: Annotated[
         str,
-        typer.Option("--algo", help="q-learning, sarsa, expected-sarsa, double-q or monte-carlo."),
+        typer.Option("--algo", help=f"The learner: {ALGORITHM_CHOICES}."),
     ] = "q-learning",
     episodes: Annotated[int, typer.Option("--episodes", "-n", help="Training episodes.")] = 500,
     alpha: Annotated[float, typer.Option("--alpha", help="Learning rate α in (0, 1].")] = 0.1,

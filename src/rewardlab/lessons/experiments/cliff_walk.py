@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from rewardlab.agents.learners import LEARNERS
 from rewardlab.envs.maps import load_map
 from rewardlab.lessons.experiments.base import Experiment, ExperimentResult, run_arm
 
@@ -88,18 +89,18 @@ def _cell(row: int, col: int, colour: str) -> object:
     return Rectangle((col - 0.5, row - 0.5), 1, 1, color=colour)
 
 
+_ARMS = tuple((LEARNERS[name].label, name) for name in ("q_learning", "sarsa"))
+
+
 def _cliff_walk(seeds: list[int], episodes: int) -> CliffResult:
     world = load_map("cliff")
     settings = {"episodes": episodes, **SETTINGS}
-    arms = [
-        run_arm(label, world, seeds, _measure, algo=algo, **settings)
-        for label, algo in (("Q-learning", "q_learning"), ("SARSA", "sarsa"))
-    ]
+    arms = [run_arm(label, world, seeds, _measure, algo=algo, **settings) for label, algo in _ARMS]
     q_learning, sarsa = arms
     from rewardlab.agents.train import train
 
     paths = {}
-    for label, algo in (("Q-learning", "q_learning"), ("SARSA", "sarsa")):
+    for label, algo in _ARMS:
         path = train(world, algo=algo, seed=seeds[0], **settings).path
         assert path is not None
         paths[label] = path.states

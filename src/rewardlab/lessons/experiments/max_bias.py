@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from rewardlab.agents.learners import LEARNERS
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.lessons.experiments.base import Arm, Experiment, ExperimentResult
 
@@ -95,7 +96,8 @@ def _run(seeds: list[int], episodes: int) -> BiasResult:
 
     mdp = bias_mdp()
     arms = []
-    for label, algo in (("Q-learning", "q_learning"), ("Double Q-learning", "double_q")):
+    for algo in ("q_learning", "double_q"):
+        label = LEARNERS[algo].label
         went_left = np.array(
             [
                 train(mdp, algo=algo, episodes=episodes, seed=seed, **SETTINGS).lengths == 2
