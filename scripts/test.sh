@@ -8,4 +8,5 @@ REWARDLAB_TEST_POSTGRES_URL="$(bash scripts/postgres.sh)"
 export REWARDLAB_TEST_POSTGRES_URL
 .venv/bin/ruff check src tests benchmarks
 .venv/bin/mypy
+.venv/bin/lint-imports --no-cache
 exec .venv/bin/python -m pytest "$@"
