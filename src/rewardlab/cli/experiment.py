@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -67,8 +68,13 @@ def experiment(
     for measure in measures:
         table.add_column(measure.replace("_", " "), justify="right")
     for arm in result.arms:
-        table.add_row(arm.label, *(f"{arm.mean(m):.3g}" for m in measures))
+        table.add_row(arm.label, *(_number(arm.mean(m)) for m in measures))
     screen.print(table)
     screen.print(result.conclusion, markup=False, soft_wrap=True)
     if figure_path is not None:
         screen.print(f"figure: {figure_path}", markup=False)
+
+
+def _number(value: float) -> str:
+    """A measure's mean for the table; "—" where it applies to no seed."""
+    return "—" if math.isnan(value) else f"{value:.3g}"

@@ -9,6 +9,7 @@ import cycles.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -38,7 +39,10 @@ class Arm:
     """Each measure, one value per seed."""
 
     def mean(self, measure: str) -> float:
-        return float(np.mean(self.per_seed[measure]))
+        """The measure's mean over the seeds where it applies (a seed marks NaN where not)."""
+        values = np.asarray(self.per_seed[measure])
+        applies = values[~np.isnan(values)]
+        return float(applies.mean()) if applies.size else math.nan
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -78,6 +82,8 @@ class ExperimentResult:
     conclusion: str
     """Two lines: what was measured, then what to do about it (the chapter's correction)."""
     settings: dict[str, Any] = field(default_factory=dict)
+    findings: dict[str, Any] = field(default_factory=dict)
+    """The numbers the conclusion states, by name, for ``--json`` readers."""
 
     def arm(self, label: str) -> Arm:
         for arm in self.arms:
@@ -136,6 +142,7 @@ class ExperimentResult:
             "settings": self.settings,
             "metric": self.metric,
             "arms": [arm.to_dict() for arm in self.arms],
+            "findings": self.findings,
             "conclusion": self.conclusion,
         }
 

@@ -8,6 +8,7 @@ values of the ε-greedy policy it follows, falls less, and learns a longer, safe
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -15,7 +16,7 @@ import numpy as np
 
 from rewardlab.agents.learners import LEARNERS
 from rewardlab.envs.maps import load_map
-from rewardlab.lessons.experiments.base import Experiment, ExperimentResult, run_arm
+from rewardlab.lessons.experiments.base import Arm, Experiment, ExperimentResult, run_arm
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -31,8 +32,20 @@ def _measure(result: TrainResult) -> dict[str, float]:
     late = result.returns[len(result.returns) // 5 :]
     return {
         "online_return": float(np.mean(late)),
-        "path_steps": float(path.steps),
+        "path_reaches_goal": float(path.reached_goal),
+        # A greedy path that loops says nothing about the route's length: NaN, left out.
+        "goal_path_steps": float(path.steps) if path.reached_goal else math.nan,
         "edge_path": float(path.reached_goal and path.steps == 13),
+    }
+
+
+def _goal_paths(arm: Arm) -> dict[str, Any]:
+    """How many seeds' greedy paths reach the goal, and how long those paths are."""
+    reached = int(sum(arm.per_seed["path_reaches_goal"]))
+    return {
+        "seeds": len(arm.per_seed["path_reaches_goal"]),
+        "paths_reaching_goal": reached,
+        "mean_steps_of_those": arm.mean("goal_path_steps") if reached else None,
     }
 
 
@@ -104,13 +117,18 @@ def _cliff_walk(seeds: list[int], episodes: int) -> CliffResult:
         path = train(world, algo=algo, seed=seeds[0], **settings).path
         assert path is not None
         paths[label] = path.states
+    goal_paths = {arm.label: _goal_paths(arm) for arm in arms}
+    safe = goal_paths[sarsa.label]
+    safe_steps = safe["mean_steps_of_those"]
     conclusion = (
         "Online return after the first fifth of training: "
         f"SARSA {sarsa.mean('online_return'):+.1f}, Q-learning "
         f"{q_learning.mean('online_return'):+.1f} (the book's figure: about −25 vs −50); "
         f"Q-learning's greedy path is the 13-step edge in "
-        f"{q_learning.mean('edge_path'):.0%} of seeds, SARSA's averages "
-        f"{sarsa.mean('path_steps'):.1f} steps.\n"
+        f"{q_learning.mean('edge_path'):.0%} of seeds; SARSA's reaches the goal in "
+        f"{safe['paths_reaching_goal']} of {safe['seeds']} seeds"
+        + (f", in {safe_steps:.1f} steps on average" if safe_steps is not None else "")
+        + " (the others loop).\n"
         "Off-policy Q-learning learns the best path but pays for exploring next to the cliff; "
         "on-policy SARSA learns a path that is safe while it still explores."
     )
@@ -123,6 +141,7 @@ def _cliff_walk(seeds: list[int], episodes: int) -> CliffResult:
         "mean online return (episodes after the first fifth)",
         conclusion,
         {"map": "cliff", **settings},
+        {"greedy_paths": goal_paths},
         paths=paths,
     )
 

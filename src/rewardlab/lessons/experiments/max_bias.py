@@ -111,11 +111,15 @@ def _run(seeds: list[int], episodes: int) -> BiasResult:
             Arm(label, went_left, {"early_left": early.tolist(), "late_left": late.tolist()})
         )
     q_learning, double_q = arms
+    n_actions = mdp.n_actions
+    # Knowing the true values, ε-greedy goes left only when it explores and draws left.
+    optimal_left = SETTINGS["epsilon"] / n_actions
     conclusion = (
         f"Over the first {EARLY} episodes Q-learning goes left {q_learning.mean('early_left'):.0%} "
         f"of the time, Double Q-learning {double_q.mean('early_left'):.0%} (knowing the true "
-        f"values: 1%); by the last {EARLY} they go left {q_learning.mean('late_left'):.0%} and "
-        f"{double_q.mean('late_left'):.0%}.\n"
+        f"values: {optimal_left:.0%}, not the book's 5%, because A has {n_actions} actions "
+        f"here, one of them left, where the book's A has 2); by the last {EARLY} they go left "
+        f"{q_learning.mean('late_left'):.0%} and {double_q.mean('late_left'):.0%}.\n"
         "Taking the max of noisy estimates overrates the noisy branch; valuing each table's "
         "choice with the other table removes the bias."
     )
@@ -128,6 +132,11 @@ def _run(seeds: list[int], episodes: int) -> BiasResult:
         f"share of left moves in the first {EARLY} episodes",
         conclusion,
         {"episodes": episodes, **SETTINGS},
+        {
+            "actions_in_a": n_actions,
+            "optimal_left_rate": optimal_left,
+            "book_optimal_left_rate": SETTINGS["epsilon"] / 2,
+        },
     )
 
 

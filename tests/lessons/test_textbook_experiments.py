@@ -25,7 +25,21 @@ def test_sarsa_earns_more_online_and_q_learning_walks_the_edge() -> None:
     q_learning, sarsa = result.arm("Q-learning"), result.arm("SARSA")
     assert sarsa.mean("online_return") > -35 > -42 > q_learning.mean("online_return")
     assert q_learning.mean("edge_path") >= 0.9
-    assert sarsa.mean("path_steps") > 13
+    # A looping greedy path has no length to speak of: only paths that reach the goal
+    # count toward the mean (mixing in the loops gave a meaningless 15.6).
+    paths = result.findings["greedy_paths"]
+    reached = sarsa.per_seed["path_reaches_goal"]
+    assert paths["SARSA"]["paths_reaching_goal"] == sum(reached) == 16
+    lengths = [
+        s for s, goal in zip(sarsa.per_seed["goal_path_steps"], reached, strict=True) if goal
+    ]
+    assert paths["SARSA"]["mean_steps_of_those"] == pytest.approx(sum(lengths) / 16) == 17.125
+    assert paths["Q-learning"] == {
+        "seeds": 20,
+        "paths_reaching_goal": 20,
+        "mean_steps_of_those": 13.0,
+    }
+    assert "SARSA's reaches the goal in 16 of 20 seeds, in 17.1 steps" in result.conclusion
     assert result.paths is not None and len(result.paths["Q-learning"]) == 14
     assert "SARSA" in result.conclusion and len(result.conclusion.splitlines()) == 2
 
@@ -37,6 +51,11 @@ def test_double_q_learning_removes_the_maximization_bias() -> None:
     assert q_learning.mean("early_left") > 0.3
     assert q_learning.mean("early_left") > 2 * double_q.mean("early_left")
     assert q_learning.mean("late_left") < 0.1 and double_q.mean("late_left") < 0.05
+    # A has ten actions here (the book's has two), so the optimal ε-greedy rate is 1 %.
+    assert result.findings["actions_in_a"] == bias_mdp().n_actions == 10
+    assert result.findings["optimal_left_rate"] == pytest.approx(0.01)
+    assert result.findings["book_optimal_left_rate"] == pytest.approx(0.05)
+    assert "1%, not the book's 5%, because A has 10 actions" in result.conclusion
 
 
 def test_experiment_figures_render(tmp_path) -> None:  # type: ignore[no-untyped-def]
