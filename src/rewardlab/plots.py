@@ -24,18 +24,13 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 from numpy.typing import ArrayLike, NDArray
 
-from rewardlab.envs.gridworld import GridWorld
-from rewardlab.envs.layout import DANGER, GOAL, SMALL_GOAL, START, WALL
-from rewardlab.envs.lineworld import LineWorld
+from rewardlab.envs.layout import DANGER, EMPTY, GOAL, SMALL_GOAL, WALL
 from rewardlab.envs.maps import World
 from rewardlab.errors import ConfigError
 
 VALUE_COLOURS = "RdYlGn"
 """Red for bad, green for good: the same reading as the terminal's value table."""
 WALL_COLOUR = "#444444"
-GRID_ARROWS = {0: (0.0, -1.0), 1: (1.0, 0.0), 2: (0.0, 1.0), 3: (-1.0, 0.0)}
-"""(dx, dy) of each grid action in figure coordinates, where y grows downwards."""
-LINE_ARROWS = {0: (-1.0, 0.0), 1: (1.0, 0.0)}
 
 
 def _returns_of(result_or_returns: Any) -> NDArray[np.float64]:
@@ -137,14 +132,13 @@ def curve_band(
 
 def _kind(world: World, state: int) -> str | None:
     """The map letter worth drawing in a cell (None for plain cells)."""
-    if isinstance(world, GridWorld):
-        cell = world.layout.cell(state)
-        return cell if cell in (WALL, GOAL, SMALL_GOAL, DANGER, START) else None
-    if state == world.goal:
-        return GOAL
-    if state == world.danger:
-        return DANGER
-    return START if state == world.start else None
+    cell = world.cell(state)
+    return None if cell == EMPTY else cell
+
+
+def _directions(world: World) -> list[tuple[int, int]]:
+    """(dx, dy) of each action in figure coordinates, where y grows downwards as rows do."""
+    return [(d_col, d_row) for d_row, d_col in world.deltas]
 
 
 def _check_length(world: World, values: Sequence[Any] | NDArray[Any], what: str) -> None:
@@ -251,7 +245,7 @@ def policy_arrows(
     """
     _check_length(world, policy, "policy")
     cols = world.shape[1]
-    arrows = LINE_ARROWS if isinstance(world, LineWorld) else GRID_ARROWS
+    arrows = _directions(world)
     fig, ax = _grid_axes(world, title, colourbar_room=False)
     _draw_cells(ax, world)
     for state, action in enumerate(policy):
@@ -301,12 +295,6 @@ def _triangles(row: int, col: int, n_actions: int) -> list[list[tuple[float, flo
     ]
 
 
-_LABEL_OFFSETS = {
-    4: [(0.0, -0.3), (0.3, 0.0), (0.0, 0.3), (-0.3, 0.0)],
-    2: [(-0.25, 0.0), (0.25, 0.0)],
-}
-
-
 def q_triangles(world: World, q: ArrayLike, *, title: str | None = None) -> Figure:
     """Each cell cut into one triangle per action (up, right, down, left), coloured by Q.
 
@@ -348,12 +336,15 @@ def q_triangles(world: World, q: ArrayLike, *, title: str | None = None) -> Figu
     fig.colorbar(collection, ax=ax, shrink=0.8, label="Q(s, a)")
     _draw_cells(ax, world)
     fontsize = 7 if cols <= 8 else 5
+    # Each value sits in its action's piece: a triangle's middle, or a half's centre.
+    reach = 0.25 if n_actions == 2 else 0.3
+    offsets = [(reach * dx, reach * dy) for dx, dy in _directions(world)]
     for state in range(mdp.n_states):
         if skip[state]:
             continue
         row, col = divmod(state, cols)
         best = table[state].max()
-        for action, (dx, dy) in enumerate(_LABEL_OFFSETS[n_actions]):
+        for action, (dx, dy) in enumerate(offsets):
             value = table[state, action]
             ax.text(
                 col + dx,

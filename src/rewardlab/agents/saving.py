@@ -76,49 +76,19 @@ def _umask() -> int:
 
 
 def _world_description(world: Any) -> dict[str, Any] | None:
-    from rewardlab.envs.gridworld import GridWorld
-    from rewardlab.envs.lineworld import LineWorld
+    """The world's own spec (see :meth:`rewardlab.envs.World.spec`), or ``None``.
 
-    if isinstance(world, GridWorld):
-        return {
-            "kind": "grid",
-            "name": world.name,
-            "map": world.layout.to_text(),
-            "rewards": world.rewards.as_dict(),
-            "slip": world.slip,
-            "danger": world.danger.value,
-            "shaping": world.shaping.value,
-            "shaping_gamma": world.shaping_gamma,
-            "max_steps": world.max_steps,
-        }
-    if isinstance(world, LineWorld):
-        return {
-            "kind": "line",
-            "name": world.name,
-            "n_states": world.n_states,
-            "goal": world.goal,
-            "danger": world.danger,
-            "start": world.start,
-            "rewards": world.rewards.as_dict(),
-            "max_steps": world.max_steps,
-        }
-    return None
+    A run trained on a Gymnasium model, or on a user's object with only ``.mdp()``,
+    has no world to rebuild; its model arrays are saved instead.
+    """
+    spec = getattr(world, "spec", None)
+    return spec() if callable(spec) else None
 
 
 def _rebuild_world(description: dict[str, Any] | None) -> Any:
-    from rewardlab.envs.gridworld import GridWorld
-    from rewardlab.envs.lineworld import LineWorld
+    from rewardlab.envs.maps import world_from_spec
 
-    if description is None:
-        return None
-    settings = dict(description)
-    kind = settings.pop("kind")
-    if kind == "grid":
-        text = settings.pop("map")
-        return GridWorld.from_text(text, **settings)
-    if kind == "line":
-        return LineWorld(**settings)
-    raise RunFileError(f"unknown world kind {kind!r} in the run file")
+    return world_from_spec(description) if description is not None else None
 
 
 def save_run(result: TrainResult, path: str | Path) -> Path:

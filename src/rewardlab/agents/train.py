@@ -71,7 +71,7 @@ def train(
         env = load_map(env)
     if callable(getattr(env, "mdp", None)):
         world = env
-    if not has_model(env) and world is None and not _is_mdp(env):
+    if not has_model(env) and world is None:
         from rewardlab.agents.gym_loop import train_by_stepping
 
         return train_by_stepping(env, name, config, seed=seed, progress=progress)
@@ -93,9 +93,3 @@ def train(
 
         result = replace(result, world=world)
     return result
-
-
-def _is_mdp(env: Any) -> bool:
-    from rewardlab.envs.mdp import TabularMDP
-
-    return isinstance(env, TabularMDP)

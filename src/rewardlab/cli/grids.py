@@ -8,24 +8,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.layout import DANGER, GOAL, SMALL_GOAL, WALL
-from rewardlab.envs.lineworld import LineWorld
 from rewardlab.envs.maps import World
 from rewardlab.envs.render import SYMBOLS
-
-
-def _cell_kind(world: World, state: int) -> str | None:
-    if isinstance(world, GridWorld):
-        cell = world.layout.cell(state)
-        return cell if cell in (WALL, GOAL, SMALL_GOAL, DANGER) else None
-    if state == world.goal:
-        return GOAL
-    return DANGER if state == world.danger else None
-
-
-def _arrows(world: World) -> str:
-    return "←→" if isinstance(world, LineWorld) else "↑→↓←"
 
 
 def value_table(
@@ -38,28 +23,24 @@ def value_table(
     table = Table(title=title, show_header=False, show_lines=True, padding=(0, 1))
     for _ in range(cols):
         table.add_column(justify="center", min_width=7)
-    arrows = _arrows(world)
+    arrows = world.arrows
     scale = max(1e-9, float(np.max(np.abs(v))))
     for r in range(rows):
         cells = []
         for c in range(cols):
             state = r * cols + c
-            kind = _cell_kind(world, state)
-            if kind in (WALL, GOAL, SMALL_GOAL):
-                cells.append(SYMBOLS[kind])
+            cell = world.cell(state)
+            if cell in (WALL, GOAL, SMALL_GOAL):
+                cells.append(SYMBOLS[cell])
                 continue
             action = policy[state]
             arrow = arrows[action] if action is not None else " "
             colour = "green" if v[state] > 0 else "red" if v[state] < 0 else "white"
             weight = "bold " if abs(v[state]) > 0.5 * scale else ""
-            mark = "⚠️ " if kind == DANGER else ""
+            mark = "⚠️ " if cell == DANGER else ""
             cells.append(f"{mark}[{weight}{colour}]{v[state]:.2f}[/]\n{arrow}")
         table.add_row(*cells)
     return table
-
-
-ARROWS = {"up": "↑", "right": "→", "down": "↓", "left": "←"}
-"""Arrow of each named move, whatever number an environment gives it."""
 
 
 def q_table(mdp: Any, q: NDArray[np.float64], *, limit: int = 40) -> Any:
@@ -84,18 +65,17 @@ def q_table(mdp: Any, q: NDArray[np.float64], *, limit: int = 40) -> Any:
 
 
 def policy_grid(mdp: Any, policy: Sequence[int | None]) -> str:
-    """Arrows on the grid (■ where nothing is decided); empty when states are not cells."""
-    if mdp.shape is None:
+    """Arrows on the grid (■ where nothing is decided); empty when states are not cells
+    or the actions have no drawing (see :attr:`TabularMDP.arrows`)."""
+    arrows = mdp.arrows
+    if mdp.shape is None or arrows is None:
         return ""
     rows, cols = mdp.shape
-    arrows = [ARROWS.get(name) for name in mdp.action_names]
-    if None in arrows:
-        return ""
     lines = []
     for r in range(rows):
         cells = []
         for c in range(cols):
             action = policy[r * cols + c]
-            cells.append("■" if action is None else str(arrows[action]))
+            cells.append("■" if action is None else arrows[action])
         lines.append(" ".join(cells))
     return "\n".join(lines)

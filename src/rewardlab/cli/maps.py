@@ -33,14 +33,14 @@ def maps(as_json: JsonFlag = False) -> None:
 
 def show(map_name: MapOption = "chapter", as_json: JsonFlag = False) -> None:
     """Draw a map with its reward table."""
-    from rewardlab.envs.gridworld import GridWorld
     from rewardlab.envs.maps import load_map
     from rewardlab.envs.render import LEGEND
 
     world = load_map(map_name)
     rewards = world.rewards.as_dict()
     if as_json:
-        text = world.layout.to_text() if isinstance(world, GridWorld) else None
+        # Grid worlds are built from map text; the line is not, and says so with null.
+        text = world.spec().get("map")
         print_json(
             {"name": world.name, "shape": list(world.shape), "map": text, "rewards": rewards}
         )
@@ -51,10 +51,15 @@ def show(map_name: MapOption = "chapter", as_json: JsonFlag = False) -> None:
     out.print(LEGEND)
     shown = ("goal", "step", "wall", "danger")
     out.print("rewards: " + "  ".join(f"{k} {rewards[k]:+g}" for k in shown))
-    if isinstance(world, GridWorld):
-        out.print(
-            f"danger: {world.danger.value}  slip: {world.slip:g}  max steps: {world.max_steps}"
-        )
+    rules = world.rules()
+    if rules:  # the line has no rules, and its picture stays the chapter's
+        shown_rules = {**rules, "max steps": world.max_steps}
+        out.print("  ".join(f"{name}: {_setting(value)}" for name, value in shown_rules.items()))
+
+
+def _setting(value: object) -> str:
+    """A rule's value as ``show`` prints it: numbers without trailing zeros."""
+    return f"{value:g}" if isinstance(value, float) else str(value)
 
 
 def solve(

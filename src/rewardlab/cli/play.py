@@ -242,12 +242,9 @@ def play(
     from rich.console import Console
     from rich.live import Live
 
-    from rewardlab.envs.gridworld import GridWorld
     from rewardlab.envs.maps import load_map
 
-    world = load_map(map_name)
-    if slip is not None and isinstance(world, GridWorld):
-        world = world.replace(slip=slip)
+    world = load_map(map_name).with_rules(slip=slip)
     session = PlaySession(world, seed=seed)
     # With --json the game is drawn on stderr so stdout holds only the JSON summary.
     screen = Console(file=sys.stderr if as_json else sys.stdout, highlight=False)

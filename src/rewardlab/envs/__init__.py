@@ -5,7 +5,14 @@ from rewardlab.envs.convert import as_mdp, has_model
 from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.layout import Layout, parse_layout
 from rewardlab.envs.lineworld import LineWorld
-from rewardlab.envs.maps import BUILTIN_MAPS, World, load_map, map_names, map_summary
+from rewardlab.envs.maps import (
+    BUILTIN_MAPS,
+    World,
+    load_map,
+    map_names,
+    map_summary,
+    world_from_spec,
+)
 from rewardlab.envs.mdp import Event, TabularMDP, mdp_from_transitions
 from rewardlab.envs.rewards import DangerMode, Rewards, Shaping
 
@@ -29,4 +36,5 @@ __all__ = [
     "map_summary",
     "mdp_from_transitions",
     "parse_layout",
+    "world_from_spec",
 ]

@@ -1,4 +1,9 @@
-"""The four moves of the grid world, numbered the same in every rewardlab environment."""
+"""The moves of rewardlab's worlds and how each is drawn: the one home of the action arrows.
+
+Grid moves are numbered the same in every rewardlab environment. The line world's two
+moves and Gymnasium's named actions take their arrows and directions from :class:`Action`
+(see :func:`arrow_of`), so nothing else restates them.
+"""
 
 from __future__ import annotations
 
@@ -36,9 +41,33 @@ class LineAction(IntEnum):
     RIGHT = 1
 
     @property
+    def delta(self) -> tuple[int, int]:
+        """The (row, column) change this move asks for, as on a grid of one row."""
+        return Action[self.name].delta
+
+    @property
     def arrow(self) -> str:
         """A one-character arrow for drawing policies."""
-        return "←→"[self]
+        return Action[self.name].arrow
 
 
 _DELTAS = {Action.UP: (-1, 0), Action.RIGHT: (0, 1), Action.DOWN: (1, 0), Action.LEFT: (0, -1)}
+_COMPASS = {"north": Action.UP, "east": Action.RIGHT, "south": Action.DOWN, "west": Action.LEFT}
+"""Taxi names its moves by the compass."""
+ACTION_LETTERS = {"pickup": "P", "dropoff": "D"}
+"""Taxi's two actions that are not moves, drawn as a letter where the others get an arrow."""
+
+
+def arrow_of(name: str) -> str | None:
+    """How to draw the action called ``name`` (``up``, ``north``, ``pickup``…).
+
+    Returns:
+        A move's arrow, a letter for Taxi's pickup and drop-off, or ``None`` for a name
+        the lab does not know how to draw.
+    """
+    key = name.lower()
+    if key.upper() in Action.__members__:
+        return Action[key.upper()].arrow
+    if key in _COMPASS:
+        return _COMPASS[key].arrow
+    return ACTION_LETTERS.get(key)

@@ -11,7 +11,10 @@ from rewardlab.errors import ConfigError
 
 
 def has_model(env: Any) -> bool:
-    """Whether ``env`` carries a known model (ours, or a toy-text ``P`` table)."""
+    """Whether ``env`` is or carries a known model (a ``TabularMDP``, one of our worlds or
+    envs, or a toy-text ``P`` table)."""
+    if isinstance(env, TabularMDP):
+        return True
     unwrapped = getattr(env, "unwrapped", env)
     return hasattr(unwrapped, "mdp") or hasattr(unwrapped, "P")
 

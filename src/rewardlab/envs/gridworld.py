@@ -10,9 +10,10 @@ of the two perpendicular directions instead (half the slip each).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import Any, ClassVar, Self
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,7 +22,9 @@ from rewardlab.checks import unit_interval, whole
 from rewardlab.envs.actions import Action
 from rewardlab.envs.layout import DANGER, GOAL, SMALL_GOAL, WALL, Layout, parse_layout
 from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.envs.render import draw_grid
 from rewardlab.envs.rewards import DangerMode, Rewards, Shaping, parse_choice
+from rewardlab.envs.rules import RULES, refuse_unknown, rule_changes
 from rewardlab.errors import ConfigError
 
 
@@ -31,7 +34,11 @@ class GridWorld:
 
     Build one with :func:`rewardlab.load_map` (a built-in name or a file) or
     :meth:`from_text`; call :meth:`mdp` for the model that planners and learners read.
+    It answers the :class:`~rewardlab.envs.maps.World` protocol.
     """
+
+    KIND: ClassVar[str] = "grid"
+    """What :meth:`spec` records, so that :func:`~rewardlab.envs.maps.world_from_spec` finds it."""
 
     layout: Layout
     rewards: Rewards = field(default_factory=Rewards)
@@ -64,9 +71,44 @@ class GridWorld:
         """A world from map text; ``settings`` are this class's other fields."""
         return cls(layout=parse_layout(text), **settings)
 
-    def replace(self, **changes: Any) -> GridWorld:
+    @classmethod
+    def from_spec(cls, spec: Mapping[str, Any]) -> GridWorld:
+        """The world :meth:`spec` described.
+
+        Raises:
+            ConfigError: a key that is no setting of a grid world, or no ``map`` text.
+        """
+        settings = {key: value for key, value in spec.items() if key not in ("kind", "map")}
+        refuse_unknown(settings, set(cls.__dataclass_fields__) - {"layout"}, "a grid world")
+        if not isinstance(spec.get("map"), str):
+            raise ConfigError("a grid world's spec needs its map text under 'map'", field="map")
+        return cls.from_text(spec["map"], **settings)
+
+    def replace(self, **changes: Any) -> Self:
         """A copy with some settings changed (``None`` values keep the current setting)."""
         return dataclasses.replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+    def rules(self) -> dict[str, Any]:
+        """The rules of this world and their values: all of :data:`~rewardlab.envs.rules.RULES`."""
+        return {"danger": self.danger.value, "slip": float(self.slip)}
+
+    def with_rules(self, **rules: Any) -> Self:
+        """A copy with some rules changed (``None`` keeps one); see :meth:`rules`."""
+        return self.replace(**rule_changes(rules, RULES, f"the grid map {self.name!r}"))
+
+    def spec(self) -> dict[str, Any]:
+        """Plain JSON that :meth:`from_spec` rebuilds this world from (run files keep it)."""
+        return {
+            "kind": self.KIND,
+            "name": self.name,
+            "map": self.layout.to_text(),
+            "rewards": self.rewards.as_dict(),
+            "slip": self.slip,
+            "danger": self.danger.value,
+            "shaping": self.shaping.value,
+            "shaping_gamma": self.shaping_gamma,
+            "max_steps": self.max_steps,
+        }
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -84,15 +126,35 @@ class GridWorld:
     def start_state(self) -> int:
         return self.layout.start
 
+    @property
+    def arrows(self) -> tuple[str, ...]:
+        """The arrow of each action, in action order: ``↑ → ↓ ←``."""
+        return tuple(action.arrow for action in Action)
+
+    @property
+    def deltas(self) -> tuple[tuple[int, int], ...]:
+        """The (row, column) change each action asks for, in action order."""
+        return tuple(action.delta for action in Action)
+
+    def rows(self) -> tuple[str, ...]:
+        """The map's cell characters (``S G g X # .``), one string per row."""
+        return self.layout.rows
+
+    def cell(self, state: int) -> str:
+        """The map character of the cell that is ``state``."""
+        return self.layout.cell(state)
+
     def mdp(self) -> TabularMDP:
         """The world as a :class:`TabularMDP` (built once, then cached)."""
         return self._mdp
 
+    def draw(self, *, robot: int | None = None, policy: Sequence[int | None] | None = None) -> str:
+        """The grid as emoji text, with the robot at ``robot`` and ``policy``'s arrows."""
+        return draw_grid(self.layout.rows, robot=robot, policy=policy, arrows=self.arrows)
+
     def render(self, state: int | None = None) -> str:
         """The grid as text with emoji, the robot at ``state`` (the start by default)."""
-        from rewardlab.envs.render import draw_grid
-
-        return draw_grid(self.layout, robot=self.start_state if state is None else state)
+        return self.draw(robot=self.start_state if state is None else state)
 
     @cached_property
     def _mdp(self) -> TabularMDP:

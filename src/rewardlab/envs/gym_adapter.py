@@ -15,7 +15,7 @@ from gymnasium import spaces
 
 from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.lineworld import LineWorld
-from rewardlab.envs.maps import World, load_map
+from rewardlab.envs.maps import LINE_MAPS, World, load_map
 from rewardlab.envs.mdp import Event, describe
 
 
@@ -109,7 +109,7 @@ class GridWorldEnv(TabularEnv):
             )
         else:
             world = load_map(map, **settings)
-        if not isinstance(world, GridWorld):
+        if map in LINE_MAPS:
             raise ValueError(f"{map!r} is a line map; use rewardlab/LineWorld-v0 for it")
         super().__init__(world, render_mode)
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 from rewardlab.errors import LayoutError
+from rewardlab.limits import LIBRARY_MAX_SIDE
 
 START, GOAL, SMALL_GOAL, DANGER, WALL, EMPTY = "S", "G", "g", "X", "#", "."
 CELL_MEANINGS = {
@@ -24,9 +25,6 @@ CELL_MEANINGS = {
     WALL: "wall",
     EMPTY: "normal cell",
 }
-MAX_SIDE = 2000
-"""Largest grid side the library accepts (the web lab allows 2–32)."""
-
 _ALLOWED = ", ".join(f"{char} {meaning}" for char, meaning in CELL_MEANINGS.items())
 
 
@@ -101,7 +99,7 @@ class Layout:
         return tuple(distance)
 
 
-def parse_layout(text: str, *, max_side: int = MAX_SIDE, min_side: int = 1) -> Layout:
+def parse_layout(text: str, *, max_side: int = LIBRARY_MAX_SIDE, min_side: int = 1) -> Layout:
     """Parse and validate map text.
 
     Args:

@@ -9,16 +9,20 @@ position pays ``danger`` and the robot carries on, as in 8.10.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import Any, ClassVar, Self
 
 import numpy as np
 
 from rewardlab.checks import whole
 from rewardlab.envs.actions import LineAction
+from rewardlab.envs.layout import DANGER, EMPTY, GOAL, START
 from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.envs.render import draw_line
 from rewardlab.envs.rewards import Rewards
+from rewardlab.envs.rules import refuse_unknown, rule_changes
 from rewardlab.errors import ConfigError
 
 
@@ -28,7 +32,14 @@ def _chapter_rewards() -> Rewards:
 
 @dataclass(frozen=True, kw_only=True)
 class LineWorld:
-    """A robot on a line of ``n_states`` positions, starting at ``start``."""
+    """A robot on a line of ``n_states`` positions, starting at ``start``.
+
+    It answers the :class:`~rewardlab.envs.maps.World` protocol as a map of one row; it
+    has none of the :data:`~rewardlab.envs.rules.RULES`.
+    """
+
+    KIND: ClassVar[str] = "line"
+    """What :meth:`spec` records, so that :func:`~rewardlab.envs.maps.world_from_spec` finds it."""
 
     n_states: int = 5
     goal: int = 4
@@ -54,9 +65,41 @@ class LineWorld:
             raise ConfigError("danger must not be the start or the goal", field="danger")
         whole(self.max_steps, "max_steps", 1)
 
-    def replace(self, **changes: Any) -> LineWorld:
+    @classmethod
+    def from_spec(cls, spec: Mapping[str, Any]) -> LineWorld:
+        """The world :meth:`spec` described.
+
+        Raises:
+            ConfigError: a key that is no setting of the line world.
+        """
+        settings = {key: value for key, value in spec.items() if key != "kind"}
+        refuse_unknown(settings, cls.__dataclass_fields__, "the line world")
+        return cls(**settings)
+
+    def replace(self, **changes: Any) -> Self:
         """A copy with some settings changed (``None`` values keep the current setting)."""
         return dataclasses.replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+    def rules(self) -> dict[str, Any]:
+        """The rules of this world: none (danger here always lets the robot carry on)."""
+        return {}
+
+    def with_rules(self, **rules: Any) -> Self:
+        """This world, refusing by name any rule that is set, since the line has none."""
+        return self.replace(**rule_changes(rules, (), f"the 1-D map {self.name!r}"))
+
+    def spec(self) -> dict[str, Any]:
+        """Plain JSON that :meth:`from_spec` rebuilds this world from (run files keep it)."""
+        return {
+            "kind": self.KIND,
+            "name": self.name,
+            "n_states": self.n_states,
+            "goal": self.goal,
+            "danger": self.danger,
+            "start": self.start,
+            "rewards": self.rewards.as_dict(),
+            "max_steps": self.max_steps,
+        }
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -70,15 +113,45 @@ class LineWorld:
     def start_state(self) -> int:
         return self.start
 
+    @property
+    def arrows(self) -> tuple[str, ...]:
+        """The arrow of each action, in action order: ``← →``."""
+        return tuple(action.arrow for action in LineAction)
+
+    @property
+    def deltas(self) -> tuple[tuple[int, int], ...]:
+        """The (row, column) change each action asks for, on a map of one row."""
+        return tuple(action.delta for action in LineAction)
+
+    def rows(self) -> tuple[str, ...]:
+        """The line as one row of map characters, e.g. ``('S.X.G',)``."""
+        return (self._cells,)
+
+    def cell(self, state: int) -> str:
+        """The map character of position ``state``."""
+        return self._cells[state]
+
     def mdp(self) -> TabularMDP:
         """The line as a :class:`TabularMDP` (built once, then cached)."""
         return self._mdp
 
+    def draw(self, *, robot: int | None = None, policy: Sequence[int | None] | None = None) -> str:
+        """The line as emoji text numbered underneath, with the robot and ``policy``'s arrows."""
+        # The chapter's line has no door: its start is drawn as a plain position.
+        cells = self._cells.replace(START, EMPTY)
+        return draw_line(cells, robot=robot, policy=policy, arrows=self.arrows)
+
     def render(self, state: int | None = None) -> str:
         """The line as text with emoji, the robot at ``state`` (the start by default)."""
-        from rewardlab.envs.render import draw_line
+        return self.draw(robot=self.start if state is None else state)
 
-        return draw_line(self, robot=self.start if state is None else state)
+    @cached_property
+    def _cells(self) -> str:
+        cells = [EMPTY] * self.n_states
+        if self.danger is not None:
+            cells[self.danger] = DANGER
+        cells[self.start], cells[self.goal] = START, GOAL
+        return "".join(cells)
 
     @cached_property
     def _mdp(self) -> TabularMDP:
@@ -95,8 +168,8 @@ class LineWorld:
                 next_state[state] = state
                 terminated[state] = True
                 continue
-            for action, delta in ((LineAction.LEFT, -1), (LineAction.RIGHT, 1)):
-                target = state + delta
+            for action in LineAction:
+                target = state + action.delta[1]
                 if not 0 <= target < n:
                     outcome = (state, self.rewards.wall, False, Event.WALL)
                 elif target == self.goal:
@@ -122,7 +195,7 @@ class LineWorld:
             slipped=np.zeros(shape, dtype=bool),
             terminal=terminal,
             shape=self.shape,
-            action_names=("left", "right"),
+            action_names=tuple(action.name.lower() for action in LineAction),
             max_steps=self.max_steps,
             name=self.name,
         )

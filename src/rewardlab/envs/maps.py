@@ -1,19 +1,122 @@
-"""Built-in maps and :func:`load_map`, which finds a map by name or by file path."""
+"""Built-in maps, :func:`load_map`, and the :class:`World` protocol every map answers.
+
+Callers never ask a world what class it is; they ask it (a world is a
+:class:`~rewardlab.envs.gridworld.GridWorld` or the chapter's
+:class:`~rewardlab.envs.lineworld.LineWorld`, which answers as a map of one row):
+
+- ``world.rows()`` / ``world.cell(state)``: the map's characters ``S G g X # .``;
+- ``world.draw(robot=..., policy=...)`` / ``world.render(state)``: emoji text;
+- ``world.arrows`` / ``world.deltas``: each action's arrow and (row, column) change;
+- ``world.rules()`` / ``world.with_rules(...)``: the :data:`~rewardlab.envs.rules.RULES`
+  it has (danger mode and slip on grids; none on the line), and a copy with some changed
+  that refuses, by name, a rule the world lacks;
+- ``world.spec()`` / :func:`world_from_spec`: plain JSON that rebuilds the world.
+
+A Gymnasium model (:class:`~rewardlab.envs.mdp.TabularMDP`) draws its actions too:
+``mdp.arrows`` comes from its action names (Taxi's pickup and drop-off get a letter).
+"""
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol, Self
 
 from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.layout import parse_layout
 from rewardlab.envs.lineworld import LineWorld
+from rewardlab.envs.mdp import TabularMDP
 from rewardlab.envs.rewards import DangerMode, Rewards
+from rewardlab.envs.rules import refuse_unknown
 from rewardlab.errors import ConfigError, LayoutError, MapNotFoundError
 
-World = GridWorld | LineWorld
-"""Anything :func:`load_map` returns."""
+
+class World(Protocol):
+    """What every world :func:`load_map` returns answers (see the module docstring)."""
+
+    @property
+    def name(self) -> str:
+        """The map's name (``custom`` or ``design`` when it is not built in)."""
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(n_rows, n_cols)``; the line is one row."""
+
+    @property
+    def n_states(self) -> int:
+        """One state per cell, row by row."""
+
+    @property
+    def n_actions(self) -> int:
+        """Four moves on a grid, two on the line."""
+
+    @property
+    def start_state(self) -> int:
+        """Where every episode starts."""
+
+    @property
+    def rewards(self) -> Rewards:
+        """What each kind of move pays."""
+
+    @property
+    def max_steps(self) -> int:
+        """Time limit: episodes are truncated after this many steps."""
+
+    @property
+    def arrows(self) -> tuple[str, ...]:
+        """One arrow per action, in action order."""
+
+    @property
+    def deltas(self) -> tuple[tuple[int, int], ...]:
+        """The (row, column) change each action asks for, in action order."""
+
+    def rows(self) -> tuple[str, ...]:
+        """The map's cell characters, one string per row (state = row × n_cols + col)."""
+
+    def cell(self, state: int) -> str:
+        """The map character of ``state``."""
+
+    def mdp(self) -> TabularMDP:
+        """The model planners and learners read."""
+
+    def draw(self, *, robot: int | None = None, policy: Sequence[int | None] | None = None) -> str:
+        """Emoji text of the map with the robot at ``robot`` and ``policy``'s arrows."""
+
+    def render(self, state: int | None = None) -> str:
+        """Emoji text with the robot at ``state`` (the start by default)."""
+
+    def rules(self) -> dict[str, Any]:
+        """The rules this world has and their values, as JSON (``{}`` for the line)."""
+
+    def with_rules(self, **rules: Any) -> Self:
+        """A copy with some rules changed; ``None`` keeps one; a rule it lacks is refused."""
+
+    def replace(self, **changes: Any) -> Self:
+        """A copy with some settings changed (``rewards``, ``max_steps``…)."""
+
+    def spec(self) -> dict[str, Any]:
+        """Plain JSON that :func:`world_from_spec` rebuilds this world from."""
+
+
+WORLD_KINDS = {kind.KIND: kind for kind in (GridWorld, LineWorld)}
+"""Each ``kind`` a world's spec names, and the class that rebuilds it."""
+
+
+def world_from_spec(spec: Mapping[str, Any]) -> World:
+    """The world that ``spec`` (from :meth:`World.spec`, e.g. in a run file) describes.
+
+    Raises:
+        ConfigError: an unknown ``kind``, or a setting that kind of world does not have.
+    """
+    kind = spec.get("kind") if isinstance(spec, Mapping) else None
+    if kind not in WORLD_KINDS:
+        raise ConfigError(
+            f"unknown world kind {kind!r}; a world spec's kind is {' or '.join(WORLD_KINDS)}",
+            field="kind",
+        )
+    world: World = WORLD_KINDS[kind].from_spec(spec)
+    return world
 
 
 @dataclass(frozen=True)
@@ -165,14 +268,9 @@ def load_map(name_or_path: str | Path = "chapter", **settings: Any) -> World:
     overrides = {key: value for key, value in settings.items() if value is not None}
     name = str(name_or_path)
     kind = LineWorld if name in LINE_MAPS else GridWorld
-    allowed = set(kind.__dataclass_fields__) - {"name", "layout"}
-    unknown = sorted(set(overrides) - allowed)
-    if unknown:
-        raise ConfigError(
-            f"{unknown[0]} does not apply to the {name} map; its settings are "
-            f"{', '.join(sorted(allowed))}",
-            field=unknown[0],
-        )
+    refuse_unknown(
+        overrides, set(kind.__dataclass_fields__) - {"name", "layout"}, f"the {name} map"
+    )
     if name in LINE_MAPS:
         return LineWorld(name=name, **{**LINE_MAPS[name][1], **overrides})
     if name in BUILTIN_MAPS:

@@ -11,8 +11,9 @@ from __future__ import annotations
 import numpy as np
 
 from rewardlab.envs.gridworld import GridWorld
-from rewardlab.envs.layout import EMPTY, GOAL, MAX_SIDE, START, WALL, Layout
+from rewardlab.envs.layout import EMPTY, GOAL, START, WALL, Layout
 from rewardlab.errors import ConfigError
+from rewardlab.limits import LIBRARY_MAX_SIDE
 
 _STEPS = ((-1, 0), (0, 1), (1, 0), (0, -1))
 
@@ -36,9 +37,10 @@ def generate_maze(
         ConfigError: a size or seed out of range.
     """
     for name, size in (("rows", rows), ("cols", cols)):
-        if isinstance(size, bool) or not isinstance(size, int) or not 3 <= size <= MAX_SIDE:
+        if isinstance(size, bool) or not isinstance(size, int) or not 3 <= size <= LIBRARY_MAX_SIDE:
             raise ConfigError(
-                f"{name} must be a whole number from 3 to {MAX_SIDE}, got {size!r}", field=name
+                f"{name} must be a whole number from 3 to {LIBRARY_MAX_SIDE}, got {size!r}",
+                field=name,
             )
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ConfigError(f"seed must be a whole number ≥ 0, got {seed!r}", field="seed")

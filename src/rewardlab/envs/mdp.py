@@ -16,6 +16,7 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import NDArray
 
+from rewardlab.envs.actions import arrow_of
 from rewardlab.errors import ConfigError
 
 
@@ -146,6 +147,13 @@ class TabularMDP:
             if extra is not None:
                 mask |= extra
         return mask
+
+    @property
+    def arrows(self) -> tuple[str, ...] | None:
+        """How to draw each action, in action order, from its name (``up`` ↑, ``south`` ↓,
+        Taxi's ``pickup`` P); ``None`` when some name is not one the lab can draw."""
+        drawn = tuple(arrow for arrow in map(arrow_of, self.action_names) if arrow is not None)
+        return drawn if len(drawn) == self.n_actions else None
 
     @property
     def start_state(self) -> int:

@@ -24,8 +24,7 @@ from numpy.typing import NDArray
 
 from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.layout import DANGER, parse_layout
-from rewardlab.envs.maps import load_map
-from rewardlab.envs.render import draw_grid
+from rewardlab.envs.maps import World, load_map
 from rewardlab.envs.rewards import Rewards
 from rewardlab.errors import ConfigError, LayoutError
 from rewardlab.planning import Rollout, greedy_rollout, value_iteration
@@ -73,15 +72,15 @@ class ActivityReport:
         }
 
 
-def _path_drawing(world: GridWorld, rollout: Rollout) -> str:
-    """The grid with an arrow on each cell the path leaves, showing only the route."""
+def _path_drawing(world: World, rollout: Rollout) -> str:
+    """The map with an arrow on each cell the path leaves, showing only the route."""
     along: list[int | None] = [None] * world.n_states
     for state, action in zip(rollout.states, rollout.actions, strict=False):
         along[state] = action
-    return draw_grid(world.layout, policy=along)
+    return world.draw(policy=along)
 
 
-def _optimal_walk(world: GridWorld, gamma: float) -> tuple[Rollout, dict[str, Any]]:
+def _optimal_walk(world: World, gamma: float) -> tuple[Rollout, dict[str, Any]]:
     plan = value_iteration(world, gamma=gamma)
     rollout = greedy_rollout(world.mdp(), plan.q)
     details = {
@@ -203,8 +202,6 @@ def check_reward_table(
             )
         )
     world = load_map(map_name, rewards=table)
-    if not isinstance(world, GridWorld):
-        raise ConfigError(f"activity 1 needs a grid map, and {map_name!r} is a line", field="map")
     rollout, details = _optimal_walk(world, gamma)
     found.extend(_walk_findings(rollout, f"the {world.name} map"))
     return ActivityReport(

@@ -6,11 +6,11 @@ from typing import Any
 
 import numpy as np
 
-from rewardlab.envs import Event, GridWorld, LineWorld, Rewards, World, load_map
+from rewardlab.envs import Event, GridWorld, Rewards, World, load_map
 from rewardlab.envs.layout import parse_layout
 from rewardlab.envs.maps import BUILTIN_MAPS, LINE_MAPS, map_names, map_summary
 from rewardlab.errors import ConfigError, LayoutError
-from rewardlab.web.limits import MAX_SIDE, MIN_SIDE
+from rewardlab.limits import WEB_MAX_SIDE, WEB_MIN_SIDE
 from rewardlab.web.schemas import CompileIn, RewardsIn, WorldIn
 
 _EVENT_LABELS = [event.label for event in sorted(Event)]
@@ -27,9 +27,9 @@ def builtin(name: str) -> World:
 
 
 def designed(text: str, rewards: RewardsIn | None, **rules: Any) -> GridWorld:
-    """A world from designed map text, held to the web lab's 2–32 cell sides."""
+    """A world from designed map text, held to the web lab's sides (``rewardlab.limits``)."""
     try:
-        layout = parse_layout(text, min_side=MIN_SIDE, max_side=MAX_SIDE)
+        layout = parse_layout(text, min_side=WEB_MIN_SIDE, max_side=WEB_MAX_SIDE)
     except LayoutError as error:
         raise LayoutError(str(error), field="text") from None
     table = Rewards(**rewards.model_dump()) if rewards is not None else Rewards()
@@ -49,19 +49,8 @@ def world_from(spec: WorldIn) -> World:
             max_steps=spec.max_steps,
             name="design",
         )
-    world = builtin(spec.map)
-    if isinstance(world, LineWorld):
-        for field in ("danger", "slip"):
-            if getattr(spec, field) is not None:
-                raise ConfigError(
-                    f"{field} does not apply to the 1-D map {spec.map!r}; leave it out",
-                    field=field,
-                )
+    world = builtin(spec.map).with_rules(danger=spec.danger, slip=spec.slip)
     rewards = Rewards(**spec.rewards.model_dump()) if spec.rewards is not None else None
-    if isinstance(world, GridWorld):
-        return world.replace(
-            rewards=rewards, danger=spec.danger, slip=spec.slip, max_steps=spec.max_steps
-        )
     return world.replace(rewards=rewards, max_steps=spec.max_steps)
 
 
@@ -76,16 +65,6 @@ def compiled(spec: CompileIn) -> GridWorld:
     )
 
 
-def _rows(world: World) -> list[str]:
-    if isinstance(world, GridWorld):
-        return list(world.layout.rows)
-    cells = ["."] * world.n_states
-    if world.danger is not None:
-        cells[world.danger] = "X"
-    cells[world.start], cells[world.goal] = "S", "G"
-    return ["".join(cells)]
-
-
 def _summary(world: World) -> str:
     if world.name in BUILTIN_MAPS or world.name in LINE_MAPS:
         return map_summary(world.name)
@@ -98,23 +77,22 @@ def tables(world: World) -> dict[str, Any]:
     n_rows, n_cols = world.shape
     events = mdp.event if mdp.event is not None else np.full(mdp.next_state.shape, Event.MOVE)
     slipped = mdp.slipped if mdp.slipped is not None else np.zeros(mdp.next_state.shape, bool)
-    if isinstance(world, GridWorld):
-        danger, slip = world.danger.value, float(world.slip)
-    else:
-        danger, slip = None, 0.0
+    rules = world.rules()
     no_states = np.zeros(mdp.n_states, dtype=bool)
     return {
         "name": world.name,
         "summary": _summary(world),
-        "rows": _rows(world),
+        "rows": list(world.rows()),
         "n_rows": n_rows,
         "n_cols": n_cols,
         "start": mdp.start_state,
         "rewards": world.rewards.as_dict(),
-        "danger": danger,
-        "slip": slip,
+        # A world without a rule (the line) reports no danger mode and never slips.
+        "danger": rules.get("danger"),
+        "slip": rules.get("slip", 0.0),
         "max_steps": world.max_steps,
         "action_names": list(mdp.action_names),
+        "arrows": list(world.arrows),
         "next_state": mdp.next_state.tolist(),
         "prob": mdp.prob.tolist(),
         "reward": mdp.reward.tolist(),

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.layout import GOAL
 from rewardlab.envs.maps import load_map
 from rewardlab.lessons.experiments.base import (
@@ -37,12 +36,11 @@ def _decaying_arm(world: Any, seeds: list[int], measure: Measure, episodes: int)
 def _no_exploration(seeds: list[int], episodes: int) -> ExperimentResult:
     # From the start the far goal is worth 4.58 (γ = 0.9) and the small one 0.8.
     world = load_map("two-goals")
-    assert isinstance(world, GridWorld)  # a built-in grid map
 
     def measure(result: TrainResult) -> dict[str, float]:
         numbers = greedy_walk(result)
         path = result.path
-        end = world.layout.cell(path.states[-1]) if path is not None else ""
+        end = world.cell(path.states[-1]) if path is not None else ""
         numbers["big_goal"] = float(bool(path and path.reached_goal) and end == GOAL)
         return numbers
 
