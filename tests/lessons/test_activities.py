@@ -148,3 +148,12 @@ def test_load_table_reads_data_and_refuses_pickles(tmp_path: Path) -> None:
 def test_report_json_shape() -> None:
     data = check_q_table(np.zeros((6, 4))).to_dict()
     assert json.loads(json.dumps(data))["shape"] == [6, 4] and data["passed"] is True
+
+
+def test_a_reward_table_is_tried_on_the_line_map_and_its_path_drawn() -> None:
+    report = check_reward_table(Rewards(), map_name="line")
+    assert report.passed and report.details["path"] == [0, 1, 2, 3, 4]
+    assert report.drawing == "→  →  →  →  🏁\n0  1  2  3  4 \n"
+    assert report.findings[-1].message == (
+        "the best robot on the line map reaches the goal in 4 steps (total reward +7)"
+    )
