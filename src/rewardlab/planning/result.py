@@ -53,9 +53,20 @@ def optimal_action_mask(
     q: NDArray[np.float64], tolerance: float = TIE_TOLERANCE
 ) -> NDArray[np.bool_]:
     """Actions whose value is within ``tolerance`` (relative to scale) of the best."""
-    best = q.max(axis=1, keepdims=True)
+    best = _row_max(q)[:, None]
     scale = np.maximum(1.0, np.abs(best))
     return np.asarray(q >= best - tolerance * scale)
+
+
+def _row_max(q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``q.max(axis=1)``, column by column: numpy reduces a short last axis ~20× slower."""
+    if q.shape[1] == 0:
+        empty: NDArray[np.float64] = q.max(axis=1)  # numpy's own error for no actions
+        return empty
+    best = q[:, 0].copy()
+    for a in range(1, q.shape[1]):
+        np.maximum(best, q[:, a], out=best)
+    return best
 
 
 def greedy_policy(q: NDArray[np.float64], mdp: TabularMDP) -> NDArray[np.int64]:

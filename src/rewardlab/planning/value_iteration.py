@@ -34,6 +34,9 @@ def value_iteration(
 ) -> PlanResult:
     """Value iteration (Sutton & Barto §4.4): ``V(s) ← max_a Σ p [r + γ V(s')]`` until still.
 
+    Sweeps are synchronous (every state is backed up from the previous sweep's values), so
+    ``iterations`` is the number of sweeps until no value moved by more than ``tolerance``.
+
     Args:
         model: a TabularMDP, rewardlab world, map name or Gymnasium env with a model.
         gamma: discount factor in [0, 1].
@@ -44,7 +47,7 @@ def value_iteration(
         Exact ``v``, ``q`` and a greedy ``policy``.
 
     Raises:
-        ConfigError: ``gamma`` is outside [0, 1].
+        ConfigError: ``gamma`` is outside [0, 1], or an outcome leads to no state.
         ConvergenceError: values still change after ``max_iterations`` sweeps (with γ = 1
             and rewards that pay for wandering, they grow without bound).
     """
@@ -52,17 +55,20 @@ def value_iteration(
     mdp = as_mdp(model)
     backup = _Backup(mdp, gamma)
     v = np.zeros(mdp.n_states)
-    terminal = mdp.terminal_mask
+    v_new = np.zeros(mdp.n_states)
+    change = np.empty(mdp.n_states)
     for iteration in range(1, max_iterations + 1):
-        v_new = backup.best(v)
-        v_new[terminal] = 0.0
-        delta = float(np.max(np.abs(v_new - v)))
-        v = v_new
+        backup.sweep(v, out=v_new)
+        np.subtract(v_new, v, out=change)
+        np.abs(change, out=change)
+        delta = float(change.max())
+        v, v_new = v_new, v
         if not np.isfinite(delta):
             break
         if delta <= tolerance:
+            v = backup.in_state_order(v)
             q = q_from_v(mdp, v, gamma)
-            q[terminal] = 0.0
+            q[mdp.terminal_mask] = 0.0
             return PlanResult(v, q, greedy_policy(q, mdp), gamma, iteration, "value_iteration", mdp)
     raise ConvergenceError(
         f"value iteration did not converge in {max_iterations} sweeps with gamma={gamma}; "
@@ -74,39 +80,73 @@ def value_iteration(
 class _Backup:
     """``max_a Σ_k p_k [r_k + γ·V(s'_k)]`` for every state, over arrays laid out once.
 
-    The outcome arrays are copied action-major (``[k, a, s]``) so every gather and every
-    max runs over long contiguous rows, and the sweep writes into buffers it keeps;
-    the arithmetic per element is exactly :func:`q_from_v`'s.
+    Everything that does not change between sweeps is worked out here, once:
+
+    * states are renumbered so the ones still to decide come first and the terminal and
+      wall states, whose value is always 0, last: a sweep backs up only the first, and
+      the last stay 0 in the value buffers without being written (a maze is half wall);
+    * the outcome arrays of the states to decide are copied action-major (``[k, a, s]``)
+      so every gather and the max over actions run over long contiguous rows;
+    * ``γ·V`` is computed once per sweep per state (not once per outcome) into a buffer
+      with one extra slot that always holds 0, and every outcome that ends the episode
+      gathers from that slot, so no mask is applied per sweep;
+    * outcomes of probability 1 everywhere (deterministic worlds, ``k`` = 0) skip the
+      product with ``p``, which would leave each value unchanged.
+
+    Per element the arithmetic is the textbook sweep's and :func:`q_from_v`'s,
+    ``p·(r + γ·V(s'))`` summed over ``k`` in order, so every value, sweep by sweep, is
+    the same to the last bit as masking and multiplying each sweep would give.
     """
 
     def __init__(self, mdp: TabularMDP, gamma: float) -> None:
-        order = (2, 1, 0)
-        self.gamma = gamma
-        self.next_state = np.ascontiguousarray(mdp.next_state.transpose(order))
-        self.prob = np.ascontiguousarray(mdp.prob.transpose(order))
-        self.reward = np.ascontiguousarray(mdp.reward.transpose(order))
-        self.terminated = np.ascontiguousarray(mdp.terminated.transpose(order))
+        n_states = mdp.n_states
+        if mdp.next_state.size and (mdp.next_state.min() < 0 or mdp.next_state.max() >= n_states):
+            raise ConfigError(f"an outcome leads outside the {n_states} states of the MDP")
+        done = mdp.terminal_mask
+        decide = np.flatnonzero(~done)
+        self.order = np.concatenate([decide, np.flatnonzero(done)])
+        """``order[i]`` is the state at position ``i`` of the value buffers."""
+        position = np.empty(n_states, dtype=np.intp)
+        position[self.order] = np.arange(n_states)
+        self.n_decide = len(decide)
+
+        def laid_out(array: NDArray[Any]) -> NDArray[Any]:
+            return np.ascontiguousarray(array[decide].transpose(2, 1, 0))
+
+        self.gather = laid_out(np.where(mdp.terminated, n_states, position[mdp.next_state]))
+        self.reward = laid_out(mdp.reward)
+        self.prob = laid_out(mdp.prob)
         # p · x is exactly x when p is 1, so deterministic worlds skip that product.
         self.certain = [bool(np.all(p == 1.0)) for p in self.prob]
-        self.term = np.empty(self.next_state.shape[1:])
-        self.q = np.empty(self.next_state.shape[1:])
+        self.gamma = gamma
+        self.discounted = np.zeros(n_states + 1)
+        """``γ·V`` and, in its last slot, the 0 that ending outcomes gather."""
+        self.term = np.empty(self.gather.shape[1:])
+        self.q = np.empty(self.gather.shape[1:])
 
-    def best(self, v: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The new value of every state after one sweep."""
-        term = self.term
-        for k in range(self.next_state.shape[0]):
-            np.take(v, self.next_state[k], out=term)
-            np.copyto(term, 0.0, where=self.terminated[k])
-            term *= self.gamma
+    def sweep(self, v: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+        """One sweep from ``v`` into ``out``, both in buffer order (see :attr:`order`).
+
+        Only the states to decide are written: the rest of ``out`` must already be 0.
+        """
+        np.multiply(v, self.gamma, out=self.discounted[:-1])
+        for k in range(self.gather.shape[0]):
+            term = self.q if k == 0 else self.term
+            # Indices were checked once in __init__; mode="clip" lets take write straight
+            # into ``term`` (mode="raise" gathers into a temporary first).
+            np.take(self.discounted, self.gather[k], out=term, mode="clip")
             term += self.reward[k]
             if not self.certain[k]:
                 term *= self.prob[k]
-            if k == 0:
-                self.q[...] = term
-            else:
+            if k > 0:
                 self.q += term
-        best: NDArray[np.float64] = np.max(self.q, axis=0)
-        return best
+        np.max(self.q, axis=0, out=out[: self.n_decide])
+
+    def in_state_order(self, v: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Values in buffer order put back in state order."""
+        values = np.empty_like(v)
+        values[self.order] = v
+        return values
 
 
 def policy_evaluation(
