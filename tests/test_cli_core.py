@@ -122,16 +122,45 @@ def test_unreachable_goal_is_reported(tmp_path: Path) -> None:
     assert "no goal can be reached from the start at row 1, column 1" in done.stderr
 
 
-def test_help_imports_nothing_heavy() -> None:
+HEAVY = (
+    "numpy",
+    "gymnasium",
+    "numba",
+    "matplotlib",
+    "fastapi",
+    "uvicorn",
+    "sqlalchemy",
+    "pydantic",
+    "ray",
+)
+"""Modules ``rewardlab --help`` must not import: each costs tens of milliseconds or more."""
+
+
+@pytest.mark.parametrize("args", [["--help"], []], ids=["--help", "no arguments"])
+def test_help_imports_nothing_heavy(args: list[str]) -> None:
     probe = (
         "import sys\nfrom rewardlab.cli import main\n"
-        "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
-        "heavy = [m for m in ('numba', 'matplotlib', 'fastapi', 'uvicorn', 'sqlalchemy', 'ray')"
-        " if m in sys.modules]\nprint('HEAVY', heavy)"
+        f"try:\n    main({args!r})\nexcept SystemExit:\n    pass\n"
+        f"heavy = [m for m in {HEAVY!r} if m in sys.modules]\nprint('HEAVY', heavy)"
     )
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
     assert done.stdout.strip().splitlines()[-1] == "HEAVY []"
     assert "train" in done.stdout and "solve" in done.stdout
+
+
+def test_importing_the_cli_and_its_commands_imports_nothing_heavy() -> None:
+    probe = (
+        "import importlib, pkgutil, sys\nimport rewardlab.cli as cli\n"
+        "names = [m.name for m in pkgutil.iter_modules(cli.__path__)]\n"
+        "for name in names:\n"
+        "    if name != 'grids':  # drawing helpers, imported only inside command bodies\n"
+        "        importlib.import_module('rewardlab.cli.' + name)\n"
+        f"print('HEAVY', [m for m in {HEAVY!r} if m in sys.modules], len(names))"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    heavy, count = done.stdout.strip().rsplit(" ", 1)
+    assert heavy == "HEAVY []"
+    assert int(count) >= 10
 
 
 def test_examples_command_prints_real_output() -> None:

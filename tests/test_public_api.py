@@ -5,6 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 import rewardlab
 
 DESIGN_NAMES = {
@@ -38,6 +40,9 @@ def test_all_lists_the_design_names_and_each_resolves() -> None:
         "store",
         "checks",
         "jsonable",
+        "engine",
+        "limits",
+        "batch",
     }
     assert public - modules - {"register_envs"} <= set(rewardlab.__all__)
 
@@ -54,10 +59,97 @@ def test_every_error_is_a_rewardlab_error() -> None:
         assert issubclass(getattr(rewardlab, name), rewardlab.RewardLabError)
 
 
-def test_importing_registers_the_gymnasium_ids() -> None:
-    probe = (
-        "import gymnasium as gym, rewardlab\n"
-        "print(sorted(k for k in gym.registry if k.startswith('rewardlab/')))"
+def run_python(probe: str) -> list[str]:
+    """The lines ``probe`` prints in a fresh interpreter (so nothing is imported yet)."""
+    done = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=False, timeout=120
     )
-    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
-    assert done.stdout.strip() == "['rewardlab/GridWorld-v0', 'rewardlab/LineWorld-v0']"
+    assert done.returncode == 0, done.stderr
+    return done.stdout.strip().splitlines()
+
+
+OUR_IDS = "['rewardlab/GridWorld-v0', 'rewardlab/LineWorld-v0']"
+PRINT_OUR_IDS = "print(sorted(k for k in gym.registry if k.startswith('rewardlab/')))\n"
+
+
+def test_importing_registers_the_gymnasium_ids() -> None:
+    assert run_python("import gymnasium as gym, rewardlab\n" + PRINT_OUR_IDS) == [OUR_IDS]
+
+
+def test_importing_rewardlab_imports_neither_numpy_nor_gymnasium() -> None:
+    probe = (
+        "import sys, rewardlab\n"
+        "print([m for m in ('numpy', 'gymnasium', 'numba', 'rewardlab.envs') if m in sys.modules])"
+    )
+    assert run_python(probe) == ["[]"]
+
+
+def test_ids_registered_when_gymnasium_is_imported_after_rewardlab() -> None:
+    probe = (
+        "import sys, rewardlab\n"
+        "import gymnasium as gym\n"
+        + PRINT_OUR_IDS
+        + "env = gym.make('rewardlab/GridWorld-v0', map='chapter')\n"
+        "state, info = env.reset(seed=0)\n"
+        "print(type(env.unwrapped).__name__, state)\n"
+        "print(type(gym.make('rewardlab/LineWorld-v0').unwrapped).__name__)\n"
+        # The hook leaves no trace: off the meta path, Gymnasium's own loader on the module.
+        "print([type(f).__name__ for f in sys.meta_path if 'rewardlab' in type(f).__module__])\n"
+        "print(type(gym.__loader__).__module__, type(gym.__spec__.loader).__module__)"
+    )
+    lines = run_python(probe)
+    assert lines[0] == OUR_IDS
+    assert lines[1] == "GridWorldEnv 0"
+    assert lines[2] == "LineWorldEnv"
+    assert lines[3] == "[]"
+    assert "rewardlab" not in lines[4]
+
+
+def test_ids_registered_when_a_gymnasium_submodule_is_imported_first() -> None:
+    probe = "import rewardlab\nfrom gymnasium import spaces\nimport gymnasium as gym\n"
+    assert run_python(probe + PRINT_OUR_IDS) == [OUR_IDS]
+
+
+def test_ids_registered_when_gymnasium_was_imported_first() -> None:
+    probe = (
+        "import gymnasium as gym\nimport rewardlab\n"
+        + PRINT_OUR_IDS
+        + "print(type(gym.make('rewardlab/GridWorld-v0').unwrapped).__name__)"
+    )
+    assert run_python(probe) == [OUR_IDS, "GridWorldEnv"]
+
+
+def test_registering_again_is_harmless() -> None:
+    probe = (
+        "import rewardlab\nfrom rewardlab.envs.gym_adapter import register_envs\n"
+        "import gymnasium as gym\nregister_envs(); rewardlab.register_envs()\n" + PRINT_OUR_IDS
+    )
+    assert run_python(probe) == [OUR_IDS]
+
+
+def test_every_public_name_resolves_lazily_in_a_fresh_process() -> None:
+    probe = (
+        "import rewardlab\n"
+        "missing = [n for n in rewardlab.__all__ if getattr(rewardlab, n, None) is None]\n"
+        "print(missing)\n"
+        "print(rewardlab.GridWorld.__name__, rewardlab.train.__module__)\n"
+        "from rewardlab import load_map, value_iteration, ConfigError\n"
+        "print(value_iteration(load_map('chapter'), gamma=0.9).policy_list()[0])\n"
+        "print(issubclass(ConfigError, rewardlab.RewardLabError))"
+    )
+    lines = run_python(probe)
+    assert lines[0] == "[]"
+    assert lines[1] == "GridWorld rewardlab.agents.train"
+    assert lines[2] in {str(int(a)) for a in rewardlab.Action}
+    assert lines[3] == "True"
+
+
+def test_dir_lists_every_public_name_before_any_is_loaded() -> None:
+    probe = "import rewardlab\nprint(sorted(set(rewardlab.__all__) - set(dir(rewardlab))))"
+    assert run_python(probe) == ["[]"]
+    assert set(rewardlab.__all__) <= set(dir(rewardlab))
+
+
+def test_an_unknown_name_is_an_attribute_error() -> None:
+    with pytest.raises(AttributeError, match="has no attribute 'no_such_name'"):
+        _ = rewardlab.no_such_name  # type: ignore[attr-defined]

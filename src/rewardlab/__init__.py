@@ -1,38 +1,41 @@
 """rewardlab: a hands-on reinforcement-learning lab.
 
 Importing the package registers the Gymnasium ids ``rewardlab/GridWorld-v0`` and
-``rewardlab/LineWorld-v0``. The learners and planners load on first use, so that
-``rewardlab --help`` and the worlds alone start quickly.
+``rewardlab/LineWorld-v0``: at once if Gymnasium is already imported, otherwise the moment
+it is (see :mod:`rewardlab._gym_hook`). Nothing heavy is imported here: the worlds,
+learners and planners load on first use (PEP 562), so that ``import rewardlab`` and
+``rewardlab --help`` start quickly, without NumPy or Gymnasium.
 """
 
 import importlib as _importlib
 import typing as _typing
 
-from rewardlab.envs import (
-    Action,
-    DangerMode,
-    GridWorld,
-    LineAction,
-    LineWorld,
-    Rewards,
-    Shaping,
-    TabularMDP,
-    load_map,
-)
-from rewardlab.envs.gym_adapter import register_envs
-from rewardlab.errors import (
-    ConfigError,
-    ConvergenceError,
-    LayoutError,
-    MapNotFoundError,
-    RewardLabError,
-    RunFileError,
-    StoreSchemaError,
-)
+from rewardlab import _gym_hook
 
 if _typing.TYPE_CHECKING:
+    from rewardlab._gym_hook import register_envs as register_envs
     from rewardlab.agents import TDConfig, TrainResult, train
     from rewardlab.agents.saving import load_run, save_run
+    from rewardlab.envs import (
+        Action,
+        DangerMode,
+        GridWorld,
+        LineAction,
+        LineWorld,
+        Rewards,
+        Shaping,
+        TabularMDP,
+        load_map,
+    )
+    from rewardlab.errors import (
+        ConfigError,
+        ConvergenceError,
+        LayoutError,
+        MapNotFoundError,
+        RewardLabError,
+        RunFileError,
+        StoreSchemaError,
+    )
     from rewardlab.planning import (
         PlanResult,
         policy_evaluation,
@@ -40,17 +43,39 @@ if _typing.TYPE_CHECKING:
         value_iteration,
     )
 
-_LAZY = {
-    "TDConfig": "rewardlab.agents",
-    "TrainResult": "rewardlab.agents",
-    "train": "rewardlab.agents",
-    "load_run": "rewardlab.agents.saving",
-    "save_run": "rewardlab.agents.saving",
-    "PlanResult": "rewardlab.planning",
-    "policy_evaluation": "rewardlab.planning",
-    "policy_iteration": "rewardlab.planning",
-    "value_iteration": "rewardlab.planning",
+_SOURCES = {
+    "rewardlab.envs": (
+        "Action",
+        "DangerMode",
+        "GridWorld",
+        "LineAction",
+        "LineWorld",
+        "Rewards",
+        "Shaping",
+        "TabularMDP",
+        "load_map",
+    ),
+    "rewardlab.errors": (
+        "ConfigError",
+        "ConvergenceError",
+        "LayoutError",
+        "MapNotFoundError",
+        "RewardLabError",
+        "RunFileError",
+        "StoreSchemaError",
+    ),
+    "rewardlab.agents": ("TDConfig", "TrainResult", "train"),
+    "rewardlab.agents.saving": ("load_run", "save_run"),
+    "rewardlab.planning": (
+        "PlanResult",
+        "policy_evaluation",
+        "policy_iteration",
+        "value_iteration",
+    ),
+    "rewardlab._gym_hook": ("register_envs",),
 }
+_LAZY = {name: module for module, names in _SOURCES.items() for name in names}
+"""Where each public name lives; imported on first access and then kept here."""
 
 
 def __getattr__(name: str) -> _typing.Any:
@@ -96,4 +121,4 @@ __all__ = [
     "value_iteration",
 ]
 
-register_envs()
+_gym_hook.install()

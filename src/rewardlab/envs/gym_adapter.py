@@ -136,11 +136,11 @@ class LineWorldEnv(TabularEnv):
 
 
 def register_envs() -> None:
-    """Register rewardlab's ids with Gymnasium (safe to call more than once)."""
-    for env_id, entry in (
-        ("rewardlab/GridWorld-v0", "rewardlab.envs.gym_adapter:GridWorldEnv"),
-        ("rewardlab/LineWorld-v0", "rewardlab.envs.gym_adapter:LineWorldEnv"),
-    ):
-        if env_id not in gym.registry:
-            # The worlds truncate at their own max_steps, so no TimeLimit wrapper is added.
-            gym.register(id=env_id, entry_point=entry)
+    """Register rewardlab's ids with Gymnasium (safe to call more than once).
+
+    The ids and entry points live in :mod:`rewardlab._gym_hook`, which ``import rewardlab``
+    uses to register them without importing Gymnasium itself.
+    """
+    from rewardlab._gym_hook import register_envs as register
+
+    register()
