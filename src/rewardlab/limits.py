@@ -25,6 +25,13 @@ MAX_BODY_BYTES = 64 * 1024
 """Largest JSON request body."""
 NAME_LENGTH = 80
 """Characters of a learner's or a design's name."""
+MAP_NAME_LENGTH = 40
+"""Characters of a built-in map's name in a request (the longest real one is far shorter)."""
+MAX_ANSWERS = 50
+"""Entries of one quiz attempt's answers (the quiz has ten questions)."""
+MAX_RECORD_ID = 2**31 - 1
+"""Largest id of a stored record: every database's integer column holds it (PostgreSQL's is
+32-bit)."""
 MAX_SEED = 2**32 - 1
 REWARD_BOUND = 1_000.0
 """A reward table entry a web request may set lies in [−REWARD_BOUND, REWARD_BOUND]."""

@@ -3,11 +3,20 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
 
-from rewardlab.envs.maps import map_names
+import rewardlab
+from rewardlab import limits
+from rewardlab.agents.config import SCHEDULES
+from rewardlab.agents.learners import ALGORITHMS, LEARNERS
+from rewardlab.envs.maps import load_map, map_names
+from rewardlab.envs.mdp import SLIP_PREFIX, Event
+from rewardlab.jsonable import jsonable
+from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG
+from rewardlab.planning import value_iteration
 from rewardlab.web import Settings, create_app
 
 UP, RIGHT, DOWN, LEFT = range(4)
@@ -143,8 +152,9 @@ def test_solve_gives_the_exact_chapter_values(client: TestClient) -> None:
     # Eight moves: seven at −1, then +10; the start's value discounts them by γ.
     expected = sum(-(0.9**t) for t in range(7)) + 10 * 0.9**7
     assert body["v"][0] == pytest.approx(expected)
-    assert body["path"]["reached_goal"] and body["path"]["steps"] == 8
-    assert body["path"]["total_reward"] == 3.0
+    assert body["path"] == [0, 1, 2, 3, 4, 9, 14, 19, 24]
+    assert body["rollout"]["reached_goal"] and body["rollout"]["steps"] == 8
+    assert body["rollout"]["total_reward"] == 3.0
     assert body["policy"][24] is None
 
 
@@ -338,9 +348,9 @@ def test_the_exploration_recipes_show_their_lesson_on_two_goals(
     client: TestClient, settings: dict[str, object], total: float, optimal: bool
 ) -> None:
     body = _trained(client, map="two-goals", **settings)
-    path = body["path"]
-    assert isinstance(path, dict)
-    assert (path["total_reward"], body["optimal"]) == (total, optimal)
+    rollout = body["rollout"]
+    assert isinstance(rollout, dict)
+    assert (rollout["total_reward"], body["optimal"]) == (total, optimal)
 
 
 @pytest.mark.parametrize("name", ["chapter", "maze"])
@@ -408,3 +418,126 @@ def test_a_map_of_one_row_is_refused_in_words(client: TestClient) -> None:
     assert response.json()["message"] == (
         "the map has 1 row, but a map needs 2 to 32 rows: add some (one line of text per row)"
     )
+
+
+def test_meta_serves_the_librarys_limits(client: TestClient) -> None:
+    served = client.get("/api/meta").json()["limits"]
+    constants = served["constants"]
+    for name in (
+        "WEB_MIN_SIDE",
+        "WEB_MAX_SIDE",
+        "MAX_EPISODES",
+        "MAX_ENV_STEPS",
+        "MAX_TRACE",
+        "DEFAULT_TRACE",
+        "MAX_MAP_TEXT",
+        "MAX_BODY_BYTES",
+        "NAME_LENGTH",
+        "MAX_SEED",
+        "REWARD_BOUND",
+        "MAX_TEMPERATURE",
+        "MAX_STEPS_WEB",
+        "SLIP_BELOW",
+        "DEFAULT_MAX_STEPS",
+    ):
+        assert constants[name.lower()] == getattr(limits, name), name
+    fields = {
+        name: (bound["min"], bound["max"], bound["min_exclusive"], bound["max_exclusive"])
+        for name, bound in served["fields"].items()
+    }
+    assert fields == {
+        "side": (limits.WEB_MIN_SIDE, limits.WEB_MAX_SIDE, False, False),
+        "episodes": (1, limits.MAX_EPISODES, False, False),
+        "seed": (0, limits.MAX_SEED, False, False),
+        "trace": (0, limits.MAX_TRACE, False, False),
+        "max_steps": (1, limits.MAX_STEPS_WEB, False, False),
+        "alpha": (0, 1, True, False),
+        "gamma": (0, 1, False, False),
+        "epsilon": (0, 1, False, False),
+        "epsilon_min": (0, 1, False, False),
+        "temperature": (0, limits.MAX_TEMPERATURE, True, False),
+        "slip": (0, limits.SLIP_BELOW, False, True),
+        "reward": (-limits.REWARD_BOUND, limits.REWARD_BOUND, False, False),
+    }
+    assert served["fields"]["max_steps"]["words"] == "a whole number of moves from 1 to 1000"
+
+
+def _bounds(schema: dict[str, Any]) -> tuple[str, float, float, bool, bool]:
+    """A JSON-schema number's type, min, max and whether each end is exclusive."""
+    schema = next(part for part in schema.get("anyOf", [schema]) if part.get("type") != "null")
+    low_open, high_open = "exclusiveMinimum" in schema, "exclusiveMaximum" in schema
+    low = schema["exclusiveMinimum" if low_open else "minimum"]
+    high = schema["exclusiveMaximum" if high_open else "maximum"]
+    return schema["type"], low, high, low_open, high_open
+
+
+def test_the_limits_served_are_the_limits_the_schemas_enforce(client: TestClient) -> None:
+    served = client.get("/api/meta").json()["limits"]["fields"]
+    schemas = client.get("/openapi.json").json()["components"]["schemas"]
+    train = schemas["TrainIn"]["properties"]
+    # Sides bound the map text's rows and columns, which no schema can state.
+    enforced = {name: train[name] for name in served if name not in ("side", "reward")}
+    enforced["reward"] = schemas["RewardsIn"]["properties"]["goal"]
+    for name, schema in enforced.items():
+        bound = served[name]
+        kind = "integer" if bound["whole"] else "number"
+        assert _bounds(schema) == (
+            kind,
+            bound["min"],
+            bound["max"],
+            bound["min_exclusive"],
+            bound["max_exclusive"],
+        ), name
+
+
+def test_meta_serves_the_learner_table_words_and_marks(client: TestClient) -> None:
+    meta = client.get("/api/meta").json()
+    assert meta["algorithms"] == [learner.to_dict() for learner in LEARNERS.values()]
+    assert [learner["name"] for learner in meta["algorithms"]] == list(ALGORITHMS)
+    assert meta["schedules"] == list(SCHEDULES)
+    assert meta["events"] == {
+        "move": "moved",
+        "wall": "hit the wall",
+        "danger": "entered danger",
+        "goal": "reached the goal",
+        "stay": "the episode is over",
+    }
+    assert meta["events"] == {event.label: event.message for event in Event}
+    assert meta["slip_prefix"] == SLIP_PREFIX
+    assert meta["marks"] == {"right": MARK_RIGHT, "wrong": MARK_WRONG, "blank": MARK_BLANK}
+    assert meta["marks"] == client.get("/api/quiz").json()["marks"]
+    assert meta["default_trace"] == limits.DEFAULT_TRACE
+    operation = client.get("/openapi.json").json()["paths"]["/api/meta"]["get"]
+    schema = operation["responses"]["200"]["content"]["application/json"]["schema"]
+    assert schema == {"$ref": "#/components/schemas/MetaOut"}
+
+
+def test_the_algorithm_and_schedule_choices_are_the_librarys(client: TestClient) -> None:
+    properties = client.get("/openapi.json").json()["components"]["schemas"]["TrainIn"]
+    assert properties["properties"]["algo"]["enum"] == list(ALGORITHMS)
+    assert properties["properties"]["schedule"]["enum"] == list(SCHEDULES)
+    refused = client.post("/api/train", json={"algo": "dqn"}).json()
+    assert (refused["field"], refused["message"]) == (
+        "algo",
+        "The algorithm must be one of q_learning, sarsa, expected_sarsa, double_q or "
+        "monte_carlo (got 'dqn').",
+    )
+
+
+def test_training_answers_the_runs_one_json_form(client: TestClient) -> None:
+    settings = {"map": "two-goals", "episodes": 40, "seed": 3, "epsilon": 0.3, "trace": 5}
+    body = client.post("/api/train", json=settings).json()
+    result = rewardlab.train(
+        load_map("two-goals"), algo="q_learning", episodes=40, seed=3, epsilon=0.3, trace=5
+    )
+    expected = jsonable(result.to_dict())
+    assert list(body) == list(expected)
+    assert {**body, "seconds": 0} == {**expected, "seconds": 0}
+    assert body["path"] == body["rollout"]["path"] and body["evaluation"]["episodes"] == 100
+    assert len(body["trace"]) == 5
+
+
+def test_solving_answers_the_plans_one_json_form(client: TestClient) -> None:
+    body = client.post("/api/solve", json={"map": "maze", "gamma": 0.95}).json()
+    assert body == value_iteration(load_map("maze"), gamma=0.95).to_dict()
+    assert body["path"] == body["rollout"]["path"] and body["rollout"]["reached_goal"]

@@ -9,9 +9,28 @@ from pathlib import Path
 import pytest
 from playwright.sync_api import ConsoleMessage, Page, expect
 
+from rewardlab.agents.config import SCHEDULES
+from rewardlab.agents.learners import LEARNERS
+from rewardlab.envs.mdp import Event, describe
+from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG
+from rewardlab.limits import (
+    DEFAULT_TRACE,
+    MAX_EPISODES,
+    MAX_STEPS_WEB,
+    NAME_LENGTH,
+    SLIP_BELOW,
+    WEB_MAX_SIDE,
+    WEB_MIN_SIDE,
+)
+from rewardlab.web.fields import FIELDS
 from tests.web.conftest import live_server
 
 pytestmark = pytest.mark.browser
+
+# The labels the page builds from the limits it is served.
+EPISODES = f"Episodes (1–{MAX_EPISODES})"
+TIME_LIMIT = f"Time limit in moves (1–{MAX_STEPS_WEB})"
+SLIP = f"Slip chance (0 to below {SLIP_BELOW:g})"
 
 
 @pytest.fixture
@@ -139,7 +158,7 @@ def test_a_design_is_saved_reloaded_and_played(lab: Page) -> None:
     lab.locator("#design-resize").click()
     lab.get_by_label("Reach goal").fill("20")
     danger_mode = lab.locator("#design-rules [name=danger_mode]")
-    time_limit = lab.get_by_label("Time limit in moves (1–1000)")
+    time_limit = lab.get_by_label(TIME_LIMIT)
     danger_mode.select_option("end")
     time_limit.fill("30")
     expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 3 × 4")
@@ -174,14 +193,14 @@ def test_the_designer_works_from_the_keyboard(lab: Page) -> None:
 
 def test_a_training_run_is_shown(lab: Page) -> None:
     trainer = lab.locator("#trainer")
-    trainer.get_by_label("Episodes (1–5000)").fill("300")
+    trainer.get_by_label(EPISODES).fill("300")
     lab.get_by_test_id("train-run").click()
     expect(lab.get_by_test_id("train-status")).to_contain_text("reached the goal in 8 steps")
     expect(lab.get_by_test_id("learning-curve").locator("svg path")).to_have_count(2)
     expect(lab.get_by_test_id("q-table").locator("tbody tr")).to_have_count(25)
     expect(lab.get_by_test_id("policy-grid").locator("td .arrow")).to_have_count(24)
     lab.get_by_test_id("trace-next").click()
-    expect(lab.get_by_test_id("trace")).to_contain_text("Update 2 of 60")
+    expect(lab.get_by_test_id("trace")).to_contain_text(f"Update 2 of {DEFAULT_TRACE}")
     formula = lab.get_by_test_id("trace").locator("[data-testid=trace-formula]")
     expect(formula).to_have_text(re.compile(r"^Q\(s,a\) ← -?[\d.]+ \+ 0\.1 × \(.*\) = -?[\d.]+$"))
     lab.get_by_test_id("train-animate").click()
@@ -256,7 +275,7 @@ def train(page: Page, **fields: str) -> None:
 
 
 def test_the_training_status_reads_as_sentences(lab: Page) -> None:
-    lab.locator("#trainer").get_by_label("Episodes (1–5000)").fill("1")
+    lab.locator("#trainer").get_by_label(EPISODES).fill("1")
     lab.get_by_test_id("train-run").click()
     status = lab.get_by_test_id("train-status")
     expect(status).to_have_text(
@@ -270,12 +289,14 @@ def test_the_training_status_reads_as_sentences(lab: Page) -> None:
 
 
 def test_tied_best_moves_are_marked_in_the_policy_grid(lab: Page) -> None:
-    lab.locator("#trainer").get_by_label("Episodes (1–5000)").fill("1")
+    lab.locator("#trainer").get_by_label(EPISODES).fill("1")
     lab.get_by_test_id("train-run").click()
     grid = lab.get_by_test_id("policy-grid")
-    # After one episode the far corner has never been tried: all four moves tie at 0.
+    # After one episode the far corner has never been tried: all four moves tie at 0, and
+    # the cell shows every arrow the map's tables give (up, right, down, left).
+    arrows = lab.evaluate("async () => (await (await fetch('/api/maps/chapter')).json()).arrows")
     corner = grid.locator("td[data-state='23']")
-    expect(corner.locator(".arrow.tie")).to_have_text("=↑→↓←")
+    expect(corner.locator(".arrow.tie")).to_have_text("=" + "".join(arrows))
     expect(corner).to_contain_text("best moves tie: up or right or down or left")
     expect(grid.locator("caption")).to_contain_text("“=” with several arrows: a tie")
 
@@ -366,7 +387,7 @@ def test_copying_a_map_keeps_its_rules(lab: Page) -> None:
     designer.locator("#design-copy").click()
     expect(designer.get_by_label("Enter danger")).to_have_value("-100")
     expect(designer.locator("[name=danger_mode]")).to_have_value("restart")
-    expect(designer.get_by_label("Time limit in moves (1–1000)")).to_have_value("1000")
+    expect(designer.get_by_label(TIME_LIMIT)).to_have_value("1000")
     expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 4 × 12")
     designer.locator("#design-play").click()
     expect(lab.locator("#sim-rules")).to_have_text(
@@ -379,7 +400,7 @@ def test_copying_a_map_keeps_its_rules(lab: Page) -> None:
 
     designer.locator("#design-from").select_option("slippery")
     designer.locator("#design-copy").click()
-    expect(designer.get_by_label("Slip chance (0 to 0.99)")).to_have_value("0.6667")
+    expect(designer.get_by_label(SLIP)).to_have_value("0.6667")
     expect(designer.locator("[name=danger_mode]")).to_have_value("end")
     expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 4 × 4")
     designer.locator("#design-play").click()
@@ -397,7 +418,8 @@ def test_copying_a_map_keeps_its_rules(lab: Page) -> None:
 def test_a_slip_names_the_direction_the_robot_really_went(lab: Page) -> None:
     said = lab.evaluate(
         """async () => {
-          const { World, describe } = await import("/static/js/world.js");
+          const { World, describe, direction } = await import("/static/js/world.js");
+          const meta = await (await fetch("/api/meta")).json();
           const world = new World(await (await fetch("/api/maps/slippery")).json());
           const right = world.actionIndex("right");
           const out = [];
@@ -406,17 +428,102 @@ def test_a_slip_names_the_direction_the_robot_really_went(lab: Page) -> None:
               nextState: world.next_state[0][right][k], reward: world.reward[0][right][k],
               event: world.event[0][right][k], slipped: world.slipped[0][right][k],
             };
-            out.push(describe(outcome, "right", world, 0));
+            const went = outcome.slipped ? direction(world, 0, outcome.nextState) : "right";
+            out.push(describe(outcome, meta, went));
           });
           return out.sort();
         }"""
     )
     # From the start (top left), "right" goes right, or slips down (ice) or up (the edge).
-    assert said == [
-        "moved right: 0",
-        "slipped (you asked for right) and hit the wall: 0",
-        "slipped (you asked for right) and moved down: 0",
+    assert said == ["moved right: +0", "slipped and hit the wall: +0", "slipped and moved down: +0"]
+
+
+REWARDS = [-5.0, 0.0, 10.0, -0.5, 2.25, 1 / 3, 100.0625, 1e-5, -1000.0, 123.4567]
+
+
+def test_the_page_describes_every_outcome_in_the_librarys_words(lab: Page) -> None:
+    cases = [
+        {"event": event.label, "slipped": slipped, "reward": reward}
+        for event in Event
+        for slipped in (False, True)
+        for reward in REWARDS
     ]
+    said = lab.evaluate(
+        """async (cases) => {
+          const { describe } = await import("/static/js/world.js");
+          const meta = await (await fetch("/api/meta")).json();
+          return cases.map((outcome) => [describe(outcome, meta), describe(outcome, meta, "left")]);
+        }""",
+        cases,
+    )
+    for case, (plain, directed) in zip(cases, said, strict=True):
+        library = describe(Event[case["event"].upper()], case["reward"], case["slipped"])
+        assert plain == library, case
+        # A move also says which way it went; nothing else changes.
+        moved = Event.MOVE.message
+        if case["event"] == "move":
+            library = library.replace(moved, f"{moved} left", 1)
+        assert directed == library, case
+
+
+def _js(value: float) -> str:
+    """A number as JavaScript writes it in an attribute: 1, not 1.0."""
+    return str(int(value)) if float(value).is_integer() else str(value)
+
+
+LIMITED_INPUTS = {
+    "#design-rows": "side",
+    "#design-cols": "side",
+    "#design-rules [name=slip]": "slip",
+    "#design-rules [name=max_steps]": "max_steps",
+    **{f"#design-rewards [name={name}]": "reward" for name in ("goal", "step", "wall", "danger")},
+    "#design-rewards [name=small_goal]": "reward",
+    **{
+        f"#train-form [name={name}]": name
+        for name in ("alpha", "gamma", "epsilon", "epsilon_min", "temperature", "episodes", "seed")
+    },
+}
+
+
+def test_the_inputs_carry_the_limits_the_server_serves(lab: Page) -> None:
+    served = lab.evaluate("async () => (await (await fetch('/api/meta')).json()).limits.fields")
+    for selector, field in LIMITED_INPUTS.items():
+        bound = served[field]
+        assert (bound["min"], bound["max"]) == (FIELDS[field].low, FIELDS[field].high), field
+        expect(lab.locator(selector)).to_have_attribute("min", _js(bound["min"]))
+        expect(lab.locator(selector)).to_have_attribute("max", _js(bound["max"]))
+    assert served["side"]["max"] == WEB_MAX_SIDE and served["slip"]["max"] == SLIP_BELOW
+    expect(lab.locator("#design-cols")).to_have_attribute("max", f"{WEB_MAX_SIDE}")
+    expect(lab.locator("#train-form [name=episodes]")).to_have_attribute("max", f"{MAX_EPISODES}")
+    expect(lab.locator("#designer legend").first).to_have_text(
+        f"Grid size ({WEB_MIN_SIDE}–{WEB_MAX_SIDE})"
+    )
+    for label in (EPISODES, TIME_LIMIT, SLIP):
+        expect(lab.get_by_label(label)).to_have_count(1)
+    for name in ("#design-name", "#quiz-name"):
+        expect(lab.locator(name)).to_have_attribute("maxlength", f"{NAME_LENGTH}")
+    lab.locator("#design-rows").fill(f"{WEB_MAX_SIDE + 1}")
+    lab.locator("#design-resize").click()
+    expect(lab.get_by_test_id("design-status")).to_have_text(
+        f"Rows and columns must each be {FIELDS['side'].words()} (got {WEB_MAX_SIDE + 1} × 5)."
+    )
+
+
+def test_the_pickers_offer_the_librarys_learners_and_schedules(lab: Page) -> None:
+    algo = lab.locator("#train-form [name=algo] option")
+    expect(algo).to_have_count(len(LEARNERS))
+    for index, learner in enumerate(LEARNERS.values()):
+        expect(algo.nth(index)).to_have_attribute("value", learner.name)
+        expect(algo.nth(index)).to_have_text(learner.label)
+        expect(algo.nth(index)).to_have_attribute("title", learner.summary)
+    schedule = lab.locator("#train-form [name=schedule] option")
+    assert schedule.evaluate_all("options => options.map((o) => o.value)") == list(SCHEDULES)
+    expect(lab.locator("#train-form [name=algo]")).to_have_value(next(iter(LEARNERS)))
+
+
+def test_the_quiz_rules_quote_the_marks_the_server_grades_with(lab: Page) -> None:
+    marks = lab.locator("#s8-17 [data-mark]")
+    assert marks.all_inner_texts() == [f"{MARK_RIGHT:+g}", f"−{-MARK_WRONG:g}", f"{MARK_BLANK:g}"]
 
 
 def test_a_line_map_shows_only_left_and_right_and_its_time_limit(lab: Page) -> None:
@@ -471,7 +578,7 @@ def test_a_32_by_32_design_stays_inside_its_panel(lab: Page) -> None:
 
 def test_the_designer_shows_an_error_once_beside_its_field(lab: Page) -> None:
     expect(lab.get_by_test_id("design-status")).to_contain_text("Valid")
-    lab.get_by_label("Slip chance (0 to 0.99)").fill("1")
+    lab.get_by_label(SLIP).fill("1")
     expect(lab.locator("#err-slip")).to_have_text(
         "✗ The slip chance must be a number from 0 up to, but not including, 1 (got 1)."
     )
@@ -479,7 +586,7 @@ def test_the_designer_shows_an_error_once_beside_its_field(lab: Page) -> None:
     expect(status).to_have_text(
         "✗ Not valid yet: one setting needs fixing (marked in red, with the reason beside it)."
     )
-    expect(lab.get_by_label("Slip chance (0 to 0.99)")).to_have_attribute("aria-invalid", "true")
+    expect(lab.get_by_label(SLIP)).to_have_attribute("aria-invalid", "true")
 
 
 def test_clearing_the_quiz_keeps_the_name_and_an_empty_attempt_is_not_saved(lab: Page) -> None:

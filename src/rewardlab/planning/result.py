@@ -38,7 +38,16 @@ class PlanResult:
         return [None if a < 0 else int(a) for a in self.policy]
 
     def to_dict(self) -> dict[str, Any]:
-        """``v``, ``q``, ``policy`` as DESIGN.md's JSON, plus how it was computed."""
+        """The one JSON form of a plan (``solve --json``, ``POST /api/solve``).
+
+        ``v``, ``q``, ``policy`` as DESIGN.md's JSON and how they were computed; ``path`` is
+        the list of states the optimal walk visits and ``rollout`` the whole walk, as in a
+        training run's :meth:`~rewardlab.agents.result.TrainResult.to_dict`.
+        """
+        # paths imports this module (for the tie tolerance), so it is imported here.
+        from rewardlab.planning.paths import greedy_rollout
+
+        walk = greedy_rollout(self.mdp, self.q, exact=True)
         return {
             "algorithm": self.algorithm,
             "gamma": self.gamma,
@@ -46,6 +55,8 @@ class PlanResult:
             "v": [float(x) for x in self.v],
             "q": [[float(x) for x in row] for row in self.q],
             "policy": self.policy_list(),
+            "path": walk.states,
+            "rollout": walk.to_dict(),
         }
 
 

@@ -23,11 +23,10 @@ from sqlalchemy.engine import Engine
 from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column
 
 from rewardlab.errors import StoreSchemaError
+from rewardlab.limits import NAME_LENGTH
 
 DATABASE_URL_VARIABLE = "REWARDLAB_DATABASE_URL"
 DATA_DIR_VARIABLE = "REWARDLAB_DATA_DIR"
-NAME_LENGTH = 80
-"""Longest learner or design name stored."""
 
 
 def data_dir() -> Path:

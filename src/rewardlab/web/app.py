@@ -13,8 +13,8 @@ from fastapi.staticfiles import StaticFiles
 from rewardlab import __version__
 from rewardlab.store import Store
 from rewardlab.web import errors
-from rewardlab.web.limits import BodySizeLimit
-from rewardlab.web.routers import designs, examples, maps, quiz, train
+from rewardlab.web.bodysize import BodySizeLimit
+from rewardlab.web.routers import designs, examples, maps, meta, quiz, train
 from rewardlab.web.settings import Settings
 
 
@@ -44,7 +44,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.store = store
     app.state.settings = settings
     errors.install(app)
-    for module in (maps, train, quiz, designs, examples):
+    for module in (meta, maps, train, quiz, designs, examples):
         app.include_router(module.router)
     # The page ships inside the package, so it is found wherever the lab is installed. It is
     # mounted under /static rather than at /, where it would answer every wrong-method

@@ -17,9 +17,12 @@ from fastapi.responses import JSONResponse
 from fastapi.routing import iter_route_contexts
 from starlette.exceptions import HTTPException
 
+from rewardlab.agents.config import SCHEDULES
+from rewardlab.agents.learners import ALGORITHMS
 from rewardlab.errors import RewardLabError
-from rewardlab.web.limits import MAX_EPISODES, MAX_TRACE
-from rewardlab.web.schemas import ErrorOut
+from rewardlab.limits import MAX_BODY_BYTES
+from rewardlab.web.fields import FIELDS
+from rewardlab.web.schemas import DANGER_MODES, ErrorOut
 
 _ALLOW = {
     "Allow": {
@@ -32,7 +35,10 @@ REFUSALS: dict[int, dict[str, Any]] = {
     400: {"model": ErrorOut, "description": "The body is not valid JSON"},
     404: {"model": ErrorOut, "description": "Nothing by that name or id; `field` names it"},
     405: {"model": ErrorOut, "description": "Not a method this path takes", "headers": _ALLOW},
-    413: {"model": ErrorOut, "description": "The body is larger than 64 KiB"},
+    413: {
+        "model": ErrorOut,
+        "description": f"The body is larger than {MAX_BODY_BYTES // 1024} KiB",
+    },
     422: {"model": ErrorOut, "description": "A field breaks a rule or limit; `field` names it"},
 }
 """Every refusal the app can answer, for the OpenAPI schema; all carry :class:`ErrorOut`."""
@@ -43,26 +49,42 @@ def refusals(*statuses: int) -> dict[int | str, dict[str, Any]]:
     return {status: REFUSALS[status] for status in statuses}
 
 
-_REWARD = "a number from -1000 to 1000"
+def _one_of(names: Sequence[str]) -> str:
+    return f"one of {', '.join(names[:-1])} or {names[-1]}"
+
+
+_NAMES = {
+    "alpha": "The learning rate α (alpha)",
+    "gamma": "The discount γ (gamma)",
+    "epsilon": "The exploration rate ε (epsilon)",
+    "epsilon_min": "The ε floor (epsilon_min)",
+    "temperature": "The softmax temperature τ",
+    "episodes": "The number of episodes",
+    "seed": "The seed",
+    "trace": "The number of traced updates",
+    "slip": "The slip chance",
+    "max_steps": "The time limit (max_steps)",
+}
+_REWARDS = {
+    "goal": "The reward for reaching the goal",
+    "step": "The reward for a normal move",
+    "wall": "The reward for hitting a wall",
+    "small_goal": "The reward for reaching the small goal",
+}
+# A decaying ε falls from its start value to its floor, so the floor has a second rule.
+_ALSO = {"epsilon_min": ", at most the start ε"}
 FIELD_RULES: dict[str, tuple[str, str]] = {
-    "alpha": ("The learning rate α (alpha)", "a number greater than 0 and at most 1"),
-    "gamma": ("The discount γ (gamma)", "a number from 0 to 1"),
-    "epsilon": ("The exploration rate ε (epsilon)", "a number from 0 to 1"),
-    "epsilon_min": ("The ε floor (epsilon_min)", "a number from 0 to 1, at most the start ε"),
-    "temperature": ("The softmax temperature τ", "a number greater than 0 and at most 100"),
-    "episodes": ("The number of episodes", f"a whole number from 1 to {MAX_EPISODES}"),
-    "seed": ("The seed", "a whole number from 0 to 4294967295"),
-    "trace": ("The number of traced updates", f"a whole number from 0 to {MAX_TRACE}"),
-    "slip": ("The slip chance", "a number from 0 up to, but not including, 1"),
-    "max_steps": ("The time limit (max_steps)", "a whole number of moves from 1 to 1000"),
-    "danger": ("The danger rule", "one of continue, end or restart"),
-    "goal": ("The reward for reaching the goal", _REWARD),
-    "step": ("The reward for a normal move", _REWARD),
-    "wall": ("The reward for hitting a wall", _REWARD),
-    "small_goal": ("The reward for reaching the small goal", _REWARD),
+    **{
+        field: (what, FIELDS[field].words() + _ALSO.get(field, ""))
+        for field, what in _NAMES.items()
+    },
+    **{field: (what, FIELDS["reward"].words()) for field, what in _REWARDS.items()},
+    "algo": ("The algorithm", _one_of(ALGORITHMS)),
+    "schedule": ("The exploration schedule", _one_of(SCHEDULES)),
+    "danger": ("The danger rule", _one_of(DANGER_MODES)),
 }
 """Per request field: how the page names it, and what it accepts (the schemas' limits)."""
-_REWARD_DANGER = ("The reward for entering danger", _REWARD)
+_REWARD_DANGER = ("The reward for entering danger", FIELDS["reward"].words())
 
 
 def teaching_message(problem: dict[str, Any]) -> str | None:

@@ -1,19 +1,44 @@
 """Pydantic models of every request and response body.
 
-Every number is checked here against DESIGN.md's limits (finite, in range), so handlers
-only see input the library accepts; the library's own checks still run behind them.
+Every number is checked here against the lab's limits (:mod:`rewardlab.web.fields`, built
+from :mod:`rewardlab.limits`), so handlers only see input the library accepts; the
+library's own checks still run behind them. Names (algorithms, schedules, danger rules)
+come from the library's tables.
 """
 
 from __future__ import annotations
 
 from datetime import datetime
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema
 
+from rewardlab.agents.config import SCHEDULES
+from rewardlab.agents.learners import ALGORITHMS
+from rewardlab.envs.rewards import DangerMode
 from rewardlab.lessons.quiz import QUESTIONS
-from rewardlab.store.db import NAME_LENGTH
-from rewardlab.web.limits import MAX_EPISODES, MAX_MAP_TEXT, MAX_TRACE
+from rewardlab.limits import (
+    DEFAULT_MAX_STEPS,
+    DEFAULT_TRACE,
+    MAP_NAME_LENGTH,
+    MAX_ANSWERS,
+    MAX_MAP_TEXT,
+    NAME_LENGTH,
+)
+from rewardlab.web.fields import FIELDS
+
+DANGER_MODES: tuple[str, ...] = tuple(mode.value for mode in DangerMode)
+
+if TYPE_CHECKING:
+    # A Literal built from a table is not a type a checker can read; to it these are names.
+    Algorithm = str
+    Schedule = str
+    DangerChoice = str
+else:
+    # Literal[("a", "b")] is Literal["a", "b"]: the OpenAPI schema shows each as an enum.
+    Algorithm = Literal[ALGORITHMS]
+    Schedule = Literal[SCHEDULES]
+    DangerChoice = Literal[DANGER_MODES]
 
 
 def _whole(value: object) -> object:
@@ -24,18 +49,18 @@ def _whole(value: object) -> object:
     return value
 
 
-Whole = Annotated[int, BeforeValidator(_whole)]
+_AS_WHOLE = BeforeValidator(_whole)
+# The bounds go before the validator, so that the JSON schema shows them as minimum and
+# maximum (after it, pydantic can only check them, not describe them).
+Whole = Annotated[int, _AS_WHOLE]
 """An integer field of a request body (``5`` or ``5.0``, never ``true`` or ``"5"``)."""
-RewardValue = Annotated[float, Field(allow_inf_nan=False, ge=-1_000.0, le=1_000.0)]
+RewardValue = Annotated[float, FIELDS["reward"].field()]
 """One entry of a reward table: finite, and small enough to plot."""
-Probability = Annotated[float, Field(allow_inf_nan=False, ge=0.0, le=1.0)]
-Algorithm = Literal["q_learning", "sarsa", "expected_sarsa", "double_q", "monte_carlo"]
-Schedule = Literal["constant", "linear", "exponential", "random", "softmax"]
-DangerChoice = Literal["continue", "end", "restart"]
-Slip = Annotated[float, Field(allow_inf_nan=False, ge=0.0, lt=1.0)]
-"""The chance a move goes sideways: below 1, or a move would never go its way."""
-MaxSteps = Annotated[Whole, Field(ge=1, le=1_000)]
+Slip = Annotated[float, FIELDS["slip"].field()]
+"""The chance a move goes sideways."""
+MaxSteps = Annotated[int, FIELDS["max_steps"].field(), _AS_WHOLE]
 """An episode's time limit in moves."""
+Gamma = Annotated[float, FIELDS["gamma"].field()]
 
 
 class _Strict(BaseModel):
@@ -57,7 +82,7 @@ class RewardsIn(_Strict):
 class WorldIn(_Strict):
     """Which world to use: a built-in map by name, or designed map text, plus its rules."""
 
-    map: str = Field("chapter", max_length=40, description="A built-in map name.")
+    map: str = Field("chapter", max_length=MAP_NAME_LENGTH, description="A built-in map name.")
     text: str | None = Field(
         None, max_length=MAX_MAP_TEXT, description="Designed map text; overrides `map`."
     )
@@ -74,7 +99,7 @@ class CompileIn(_Strict):
     rewards: RewardsIn = Field(default_factory=RewardsIn)
     danger: DangerChoice = "continue"
     slip: Slip = 0.0
-    max_steps: MaxSteps = 100
+    max_steps: MaxSteps = DEFAULT_MAX_STEPS
     name: str = Field("design", max_length=NAME_LENGTH)
 
 
@@ -93,6 +118,9 @@ class MapOut(BaseModel):
     slip: float
     max_steps: int
     action_names: list[str]
+    arrows: list[str] = []
+    """One arrow per action, in action order, for drawing policies (left empty, the page
+    draws the best move's name in words only)."""
     next_state: list[list[list[int]]]
     """Outcome tables shaped ``[state][action][k]``."""
     prob: list[list[list[float]]]
@@ -112,58 +140,114 @@ class MapListOut(BaseModel):
 
 
 class SolveIn(WorldIn):
-    gamma: Probability = 0.9
+    gamma: Gamma = 0.9
 
 
 class RolloutOut(BaseModel):
+    """The greedy walk from the start (:meth:`rewardlab.planning.paths.Rollout.to_dict`)."""
+
     path: list[int]
     actions: list[int]
     rewards: list[float]
     events: list[str]
+    """The event label of each move (``move``, ``wall``, …)."""
     steps: int
     total_reward: float
     reached_goal: bool
     loop: bool
+    stochastic: bool
+    """Moves can slip: the walk shows where each move is aimed, not a sure outcome."""
     verdict: str
 
 
 class SolveOut(BaseModel):
+    """:meth:`rewardlab.planning.result.PlanResult.to_dict`, as ``solve --json`` prints it."""
+
     algorithm: str
     gamma: float
     iterations: int
     v: list[float]
     q: list[list[float]]
     policy: list[int | None]
-    path: RolloutOut
+    path: list[int]
+    """The states the optimal walk visits, from the start."""
+    rollout: RolloutOut
 
 
 class TrainIn(WorldIn):
     """A training run (chapter 8.8 and the mini project)."""
 
     algo: Algorithm = "q_learning"
-    episodes: Annotated[Whole, Field(ge=1, le=MAX_EPISODES)] = 500
-    seed: Annotated[Whole, Field(ge=0, le=2**32 - 1)] = 0
-    alpha: Annotated[float, Field(allow_inf_nan=False, gt=0.0, le=1.0)] = 0.1
-    gamma: Probability = 0.9
-    epsilon: Probability = 0.1
+    episodes: Annotated[int, FIELDS["episodes"].field(), _AS_WHOLE] = 500
+    seed: Annotated[int, FIELDS["seed"].field(), _AS_WHOLE] = 0
+    alpha: Annotated[float, FIELDS["alpha"].field()] = 0.1
+    gamma: Gamma = 0.9
+    epsilon: Annotated[float, FIELDS["epsilon"].field()] = 0.1
     schedule: Schedule = "constant"
-    epsilon_min: Probability = 0.01
-    temperature: Annotated[float, Field(allow_inf_nan=False, gt=0.0, le=100.0)] = 1.0
-    trace: Annotated[Whole, Field(ge=0, le=MAX_TRACE)] = 50
+    epsilon_min: Annotated[float, FIELDS["epsilon_min"].field()] = 0.01
+    temperature: Annotated[float, FIELDS["temperature"].field()] = 1.0
+    trace: Annotated[int, FIELDS["trace"].field(), _AS_WHOLE] = DEFAULT_TRACE
+
+
+class ConfigOut(BaseModel):
+    """The hyper-parameters a run used (:class:`rewardlab.agents.config.TDConfig`)."""
+
+    episodes: int
+    alpha: float
+    gamma: float
+    epsilon: float
+    schedule: str
+    epsilon_min: float
+    decay_fraction: float
+    temperature: float
+    max_steps: int | None
+    q_init: float
 
 
 class EvaluationOut(BaseModel):
+    """How the greedy policy did over fresh episodes."""
+
+    episodes: int
     success_rate: float
     mean_return: float
     mean_length: float
 
 
+class TraceStepOut(BaseModel):
+    """One recorded update and its arithmetic."""
+
+    episode: int
+    step: int
+    state: int
+    action: int
+    reward: float
+    next_state: int
+    terminated: bool
+    old_q: float
+    future: float
+    target: float
+    new_q: float
+    alpha: float
+    gamma: float
+    explored: bool
+    event: str
+
+
 class TrainOut(BaseModel):
+    """:meth:`rewardlab.agents.result.TrainResult.to_dict`: the one JSON form of a run.
+
+    ``path``, ``rollout``, ``evaluation`` and ``success_rate`` are null there for a run
+    without a model; every web world has one, so here they are always filled in.
+    """
+
+    env: str
     algo: str
     seed: int
     backend: str
     seconds: float
+    steps: int
     episodes: int
+    config: ConfigOut
     q: list[list[float]]
     v: list[float]
     """``max_a Q(s, a)``, 0 where nothing is decided (goal and wall cells)."""
@@ -176,11 +260,13 @@ class TrainOut(BaseModel):
     epsilons: list[float]
     successes: list[bool]
     explored: list[int]
-    path: RolloutOut
+    path: list[int]
+    """The states the greedy walk visits, from the start."""
+    rollout: RolloutOut
     evaluation: EvaluationOut
+    success_rate: float
     optimal: bool | None
-    trace: list[dict[str, Any]]
-    """The first single updates: state, action, reward, old_q, future, target, new_q, …"""
+    trace: list[TraceStepOut]
 
 
 class QuestionOut(BaseModel):
@@ -189,9 +275,17 @@ class QuestionOut(BaseModel):
     options: list[str]
 
 
+class MarksOut(BaseModel):
+    """What one answer scores (:mod:`rewardlab.lessons.quiz`)."""
+
+    right: float
+    wrong: float
+    blank: float
+
+
 class QuizOut(BaseModel):
     questions: list[QuestionOut]
-    marks: dict[str, float]
+    marks: MarksOut
 
 
 _ANSWERS_SCHEMA = {
@@ -214,7 +308,9 @@ class GradeIn(_Strict):
     # Strict (as every body is), so that true/false never pass as option 1/0.
     answers: Annotated[
         dict[str, Whole | None], WithJsonSchema(_ANSWERS_SCHEMA, mode="validation")
-    ] = Field(..., max_length=50, description="Question id → chosen option index (null: blank).")
+    ] = Field(
+        ..., max_length=MAX_ANSWERS, description="Question id → chosen option index (null: blank)."
+    )
     name: str = Field("", max_length=NAME_LENGTH, description="The learner's name (optional).")
 
 
@@ -282,6 +378,54 @@ class ExampleOut(BaseModel):
 
 class ExampleListOut(BaseModel):
     examples: list[ExampleOut]
+
+
+class BoundOut(BaseModel):
+    """What one numeric field accepts (:class:`rewardlab.web.fields.Bound`)."""
+
+    min: int | float
+    max: int | float
+    min_exclusive: bool
+    max_exclusive: bool
+    whole: bool
+    words: str
+    """The bound as the refusals word it: "a whole number from 1 to 5000"."""
+
+
+class LimitsOut(BaseModel):
+    fields: dict[str, BoundOut]
+    """Per field name (``reward``: each reward entry; ``side``: designed rows and columns)."""
+    constants: dict[str, int | float]
+    """Every constant of :mod:`rewardlab.limits`, its name lower-cased."""
+
+
+class LearnerOut(BaseModel):
+    """One row of the learner table (:class:`rewardlab.agents.learners.Learner`)."""
+
+    name: str
+    cli_name: str
+    label: str
+    summary: str
+    target: str
+    reference: str
+    aliases: list[str]
+    options: list[str]
+    needs_model: bool
+
+
+class MetaOut(BaseModel):
+    """What the page reads once at start instead of restating it."""
+
+    limits: LimitsOut
+    algorithms: list[LearnerOut]
+    schedules: list[str]
+    events: dict[str, str]
+    """Per event label, the library's words for it (``wall`` → "hit the wall")."""
+    slip_prefix: str
+    """Put before an event's words when the move slipped."""
+    marks: MarksOut
+    default_trace: int
+    """Single updates a training run records unless asked for another number."""
 
 
 class ErrorOut(BaseModel):

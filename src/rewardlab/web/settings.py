@@ -4,10 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from rewardlab.limits import MAX_BODY_BYTES
 from rewardlab.store import default_database_url
-
-MAX_BODY_BYTES = 64 * 1024
-"""DESIGN.md's limit on one JSON request body."""
 
 
 @dataclass(frozen=True, kw_only=True)

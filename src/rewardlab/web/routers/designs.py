@@ -7,6 +7,7 @@ from typing import Annotated, Any
 from fastapi import APIRouter, HTTPException, Path
 
 from rewardlab.envs import GridWorld
+from rewardlab.limits import MAX_RECORD_ID
 from rewardlab.store import Design
 from rewardlab.web import worlds
 from rewardlab.web.deps import StoreDep
@@ -15,8 +16,7 @@ from rewardlab.web.schemas import DesignIn, DesignListOut, DesignOut
 
 router = APIRouter(prefix="/api/designs", tags=["designs"])
 
-DesignId = Annotated[int, Path(ge=1, le=2**31 - 1, description="A saved design's id.")]
-"""Ids the store's integer column holds on every database (PostgreSQL's is 32-bit)."""
+DesignId = Annotated[int, Path(ge=1, le=MAX_RECORD_ID, description="A saved design's id.")]
 
 
 def _rules(world: GridWorld) -> dict[str, Any]:

@@ -8,7 +8,7 @@ from fastapi import APIRouter, HTTPException
 from starlette.convertors import StringConvertor, register_url_convertor
 
 from rewardlab.envs.maps import map_names
-from rewardlab.planning import greedy_rollout, value_iteration
+from rewardlab.planning import value_iteration
 from rewardlab.web import worlds
 from rewardlab.web.errors import refusals
 from rewardlab.web.schemas import CompileIn, MapListOut, MapOut, SolveIn, SolveOut
@@ -53,7 +53,5 @@ def get_map(name: str) -> dict[str, Any]:
 
 @router.post("/solve", response_model=SolveOut, responses=refusals(400, 422))
 def solve(spec: SolveIn) -> dict[str, Any]:
-    """Value iteration: exact values, Q-values, the optimal policy and its path."""
-    world = worlds.world_from(spec)
-    plan = value_iteration(world, gamma=spec.gamma)
-    return {**plan.to_dict(), "path": greedy_rollout(plan.mdp, plan.q, exact=True).to_dict()}
+    """Value iteration: exact values, Q-values, the optimal policy and its walk."""
+    return value_iteration(worlds.world_from(spec), gamma=spec.gamma).to_dict()

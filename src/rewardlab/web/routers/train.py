@@ -4,15 +4,13 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
 from fastapi import APIRouter
 
 from rewardlab.errors import ConfigError
 from rewardlab.jsonable import jsonable
-from rewardlab.planning.result import optimal_action_mask
+from rewardlab.limits import MAX_ENV_STEPS
 from rewardlab.web import worlds
 from rewardlab.web.errors import refusals
-from rewardlab.web.limits import MAX_ENV_STEPS
 from rewardlab.web.schemas import TrainIn, TrainOut
 
 router = APIRouter(prefix="/api", tags=["train"])
@@ -20,7 +18,7 @@ router = APIRouter(prefix="/api", tags=["train"])
 
 @router.post("/train", response_model=TrainOut, responses=refusals(400, 422))
 def train(spec: TrainIn) -> dict[str, Any]:
-    """Train a tabular learner and return its curve, Q-table, policy, path and first updates."""
+    """Train a tabular learner; the answer is the run's one JSON form (``train --json``)."""
     import rewardlab
 
     world = worlds.world_from(spec)
@@ -45,42 +43,5 @@ def train(spec: TrainIn) -> dict[str, Any]:
         temperature=spec.temperature,
         trace=spec.trace,
     )
-    mdp = world.mdp()
-    v = result.q.max(axis=1)
-    v[mdp.terminal_mask] = 0.0
-    # Every action tied for best: the walk and the evaluation pick among these at random.
-    best = optimal_action_mask(result.q)
-    best_actions = [
-        [] if mdp.terminal_mask[state] else np.flatnonzero(best[state]).tolist()
-        for state in range(mdp.n_states)
-    ]
-    evaluation = result.evaluate(episodes=100, seed=spec.seed)
-    rollout = result.path
-    assert rollout is not None, "every web world has a model, so training gives a path"
-    payload: dict[str, Any] = jsonable(
-        {
-            "algo": result.algo,
-            "seed": result.seed,
-            "backend": result.backend,
-            "seconds": result.seconds,
-            "episodes": spec.episodes,
-            "q": result.q.tolist(),
-            "v": v.tolist(),
-            "policy": result.policy,
-            "best_actions": best_actions,
-            "returns": result.returns.tolist(),
-            "lengths": result.lengths.tolist(),
-            "epsilons": result.epsilons.tolist(),
-            "successes": result.successes.tolist(),
-            "explored": result.explored.tolist(),
-            "path": rollout.to_dict(),
-            "evaluation": {
-                "success_rate": evaluation.success_rate,
-                "mean_return": evaluation.mean_return,
-                "mean_length": evaluation.mean_length,
-            },
-            "optimal": result.optimal,
-            "trace": list(result.trace),
-        }
-    )
+    payload: dict[str, Any] = jsonable(result.to_dict())
     return payload

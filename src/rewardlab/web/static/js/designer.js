@@ -7,12 +7,13 @@ import { kindClass } from "./gridview.js";
 const REWARDS = ["goal", "step", "wall", "danger", "small_goal"];
 /** The rule controls: the API's field name → the form input's name. */
 const RULES = { danger: "danger_mode", slip: "slip", max_steps: "max_steps" };
-const DEFAULT_RULES = { danger: "continue", slip: 0, max_steps: 100 };
 const MOVES = { ArrowUp: [-1, 0], ArrowDown: [1, 0], ArrowLeft: [0, -1], ArrowRight: [0, 1] };
 
 export class Designer {
-  constructor(root, { play, train }) {
+  /** `limits`: GET /api/meta's limits; `side` bounds the rows and the columns. */
+  constructor(root, { play, train }, limits) {
     this.root = root;
+    this.side = limits.fields.side;
     this.onPlay = play;
     this.onTrain = train;
     this.gridBox = root.querySelector("#design-grid");
@@ -55,8 +56,8 @@ export class Designer {
     const size = (id) => Number(this.root.querySelector(id).value);
     const rows = size("#design-rows");
     const cols = size("#design-cols");
-    if (!Number.isInteger(rows) || !Number.isInteger(cols) || rows < 2 || cols < 2 || rows > 32 || cols > 32) {
-      this.report(false, `Rows and columns must be whole numbers from 2 to 32 (got ${rows} × ${cols}).`);
+    if (!this.fits(rows) || !this.fits(cols)) {
+      this.report(false, `Rows and columns must each be ${this.side.words} (got ${rows} × ${cols}).`);
       return;
     }
     this.cells = Array.from({ length: rows }, () => Array(cols).fill("."));
@@ -64,6 +65,11 @@ export class Designer {
     this.cells[rows - 1][cols - 1] = "G";
     this.focus = { row: 0, col: 0 };
     this.changed();
+  }
+
+  /** Whether `count` rows (or columns) is a size the lab accepts. */
+  fits(count) {
+    return Number.isInteger(count) && count >= this.side.min && count <= this.side.max;
   }
 
   async copy(name) {
@@ -81,10 +87,10 @@ export class Designer {
     }
   }
 
-  /** Danger mode, slip and time limit, from a map's tables or a saved design (missing ones: the defaults). */
+  /** Danger mode, slip and time limit, from a grid map's tables or a saved design (both carry all three). */
   setRules(rules) {
     for (const [field, input] of Object.entries(RULES)) {
-      const value = rules[field] ?? DEFAULT_RULES[field];
+      const value = rules[field];
       this.root.querySelector(`#design-rules [name=${input}]`).value = field === "slip" ? +value.toFixed(4) : value;
     }
   }
@@ -137,7 +143,8 @@ export class Designer {
     const lines = this.text.value.split("\n").map((line) => line.replace(/\s+/g, "")).filter(Boolean);
     const rectangular = lines.length && lines.every((line) => line.length === lines[0].length);
     const known = lines.every((line) => [...line].every((char) => char in CELL));
-    if (rectangular && known && lines.length <= 32 && lines[0].length <= 32) {
+    // Too big a grid is not drawn; the server's check says why.
+    if (rectangular && known && lines.length <= this.side.max && lines[0].length <= this.side.max) {
       this.cells = lines.map((line) => [...line]);
       this.focus = { row: 0, col: 0 };
       this.drawGrid();

@@ -1,6 +1,6 @@
 // Drawing a world as an HTML table: every cell says what it is in words, not just emoji or colour.
 
-import { ARROWS, CELL, ROBOT, plain } from "./world.js";
+import { CELL, ROBOT, plain } from "./world.js";
 
 /**
  * Render `world` into `box`.
@@ -48,7 +48,9 @@ export function drawGrid(box, world, options = {}) {
         const arrow = document.createElement("span");
         arrow.className = tied.length > 1 ? "arrow tie" : "arrow";
         arrow.setAttribute("aria-hidden", "true");
-        arrow.textContent = (tied.length > 1 ? "=" : "") + names.map((name) => ARROWS[name] ?? name).join("");
+        // The tables' arrows, one per action; without them no arrow is drawn (the words still say).
+        const arrows = tied.map((action) => world.arrows?.[action] ?? "");
+        arrow.textContent = (tied.length > 1 ? "=" : "") + arrows.join("");
         td.append(arrow);
         words.push(tied.length > 1 ? `best moves tie: ${names.join(" or ")}` : `best move ${names[0]}`);
       }

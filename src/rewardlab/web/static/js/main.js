@@ -3,14 +3,17 @@
 import { api } from "./api.js";
 import { Designer } from "./designer.js";
 import { showExamples } from "./examples.js";
+import { applyLimits } from "./limits.js";
 import { Quiz } from "./quiz.js";
 import { Simulator } from "./simulator.js";
 import { Trainer } from "./trainer.js";
 
 async function start() {
-  const { maps } = await api("/api/maps");
-  const simulator = new Simulator(document.querySelector("#simulator"));
-  const trainer = new Trainer(document.querySelector("#trainer"));
+  // The lab's limits, learners, words and marks, read once: the page restates none of them.
+  const [meta, { maps }] = await Promise.all([api("/api/meta"), api("/api/maps")]);
+  applyLimits(document, meta.limits);
+  const simulator = new Simulator(document.querySelector("#simulator"), meta);
+  const trainer = new Trainer(document.querySelector("#trainer"), meta);
   for (const picker of [simulator.picker, trainer.picker]) {
     for (const map of maps) picker.append(new Option(`${map.name} (${map.n_rows} × ${map.n_cols})`, map.name));
   }
@@ -24,7 +27,7 @@ async function start() {
       trainer.useDesign(designSource);
       document.querySelector("#trainer").scrollIntoView();
     },
-  });
+  }, meta.limits);
   await Promise.all([
     simulator.loadBuiltin("chapter"),
     new Quiz(document.querySelector("#quiz-form")).load(),

@@ -2,6 +2,13 @@
 
 import { api } from "./api.js";
 
+/** A mark as the quiz prints it: signed, with a true minus sign as in the chapter, and 0 bare. */
+function mark(value) {
+  const rounded = Math.round(value * 1000) / 1000;
+  if (rounded === 0) return "0";
+  return rounded > 0 ? `+${rounded}` : `−${-rounded}`;
+}
+
 export class Quiz {
   constructor(form) {
     this.form = form;
@@ -24,8 +31,11 @@ export class Quiz {
   }
 
   async load() {
-    const { questions } = await api("/api/quiz");
+    const { questions, marks } = await api("/api/quiz");
     this.questions = questions;
+    this.marks = marks;
+    // The rules above the questions quote the same marks.
+    for (const node of this.form.closest("section").querySelectorAll("[data-mark]")) node.textContent = mark(marks[node.dataset.mark]);
     this.list.replaceChildren(...questions.map((question) => this.render(question)));
     await this.showAttempts();
   }
@@ -70,8 +80,9 @@ export class Quiz {
     try {
       const result = await api("/api/quiz/grade", { answers, name });
       this.score.textContent = `${result.score}`;
-      this.summary.textContent = ` out of ${result.max_score}: ${result.correct} right (+${result.correct}), `
-        + `${result.wrong} wrong (${result.wrong ? `−${result.wrong * 0.5}` : "0"}), ${result.blank} blank (0).`;
+      const { right, wrong, blank } = this.marks;
+      this.summary.textContent = ` out of ${result.max_score}: ${result.correct} right (${mark(result.correct * right)}), `
+        + `${result.wrong} wrong (${mark(result.wrong * wrong)}), ${result.blank} blank (${mark(result.blank * blank)}).`;
       for (const item of result.feedback) this.showFeedback(item);
       await this.showAttempts();
     } catch (error) {
@@ -82,7 +93,12 @@ export class Quiz {
   showFeedback(item) {
     const node = this.list.querySelector(`[data-id="${item.id}"]`);
     node.className = `question ${item.verdict}`;
-    const verdict = { correct: "✓ Right (+1).", wrong: "✗ Wrong (−0.5).", blank: "○ Left blank (0)." }[item.verdict];
+    const { right, wrong, blank } = this.marks;
+    const verdict = {
+      correct: `✓ Right (${mark(right)}).`,
+      wrong: `✗ Wrong (${mark(wrong)}).`,
+      blank: `○ Left blank (${mark(blank)}).`,
+    }[item.verdict];
     const strong = document.createElement("strong");
     strong.textContent = verdict;
     const answer = item.verdict === "correct" ? "" : ` The answer is “${item.answer_text}”.`;

@@ -4,14 +4,16 @@ import { api } from "./api.js";
 import { drawGrid } from "./gridview.js";
 import { RewardGraph } from "./graph.js";
 import { recordManual } from "./state.js";
-import { World, describe, signed } from "./world.js";
+import { World, describe, direction, signed } from "./world.js";
 
 const DESIGN = "design";
 const KEYS = { ArrowUp: "up", ArrowDown: "down", ArrowLeft: "left", ArrowRight: "right" };
 
 export class Simulator {
-  constructor(root) {
+  /** `words`: GET /api/meta, whose event words and slip prefix describe each move. */
+  constructor(root, words) {
     this.root = root;
+    this.words = words;
     this.gridBox = root.querySelector("[data-testid=grid]");
     this.current = root.querySelector("[data-testid=current-reward]");
     this.total = root.querySelector("[data-testid=total-reward]");
@@ -110,7 +112,9 @@ export class Simulator {
     this.total.textContent = signed(this.totalReward);
     this.moves.textContent = `${this.count}`;
     this.graph.add(this.count, outcome.reward, `${name}, ${outcome.event}`);
-    let text = describe(outcome, name, this.world, from);
+    // On a slip the robot went elsewhere than asked: name the way it really went.
+    const went = outcome.slipped ? direction(this.world, from, outcome.nextState) : name;
+    let text = describe(outcome, this.words, went);
     if (outcome.terminated) {
       this.finished = true;
       text += `. Total ${signed(this.totalReward)} in ${this.count} moves. Press Reset to play again.`;

@@ -8,25 +8,33 @@ import { World, plain, signed } from "./world.js";
 
 const NUMBER_FIELDS = ["alpha", "gamma", "epsilon", "epsilon_min", "temperature", "episodes", "seed"];
 
-/** What each exploration schedule does, and which of the ε, floor and τ fields it reads. */
-const SCHEDULES = {
+/**
+ * How the page names and explains each exploration schedule the server lists, and what it
+ * calls the ε field under it. A schedule missing here is still offered, under its own name.
+ */
+const SCHEDULE_WORDS = {
   constant: {
+    label: "constant ε",
     epsilon: "ε exploration",
     hint: "Constant ε: on every move the robot tries a random action with probability ε and otherwise takes its best-known one, from the first episode to the last.",
   },
   linear: {
+    label: "linear decay",
     epsilon: "ε at the start",
     hint: "Linear decay: ε starts at its start value and falls in a straight line to the floor over the first 80% of the episodes, then stays at the floor. Lots of exploring early, mostly exploiting late.",
   },
   exponential: {
+    label: "exponential decay",
     epsilon: "ε at the start",
     hint: "Exponential decay: ε shrinks by the same factor every episode, from its start value down to the floor after 80% of the episodes, then stays at the floor.",
   },
   random: {
+    label: "always random",
     epsilon: "ε (not used: always 1)",
     hint: "Always random: every move is a random one (as if ε = 1), like the chapter's 8.13 example. Q-learning still learns useful values, because its update uses the best next value, not the move the robot takes next.",
   },
   softmax: {
+    label: "softmax",
     epsilon: "ε (not used by softmax)",
     hint: "Softmax: there is no ε. The robot picks each move with a probability that grows with its Q-value, ∝ exp(Q / τ). A high temperature τ makes the choice nearly random; a low τ almost always takes the best move.",
   },
@@ -38,13 +46,17 @@ function count(n, word) {
 }
 
 export class Trainer {
-  constructor(root) {
+  /** `meta`: GET /api/meta, for the learner table, the schedules and the default trace. */
+  constructor(root, meta) {
     this.root = root;
     this.form = root.querySelector("#train-form");
     this.picker = root.querySelector("#train-map");
     this.status = root.querySelector("#train-status");
     this.results = root.querySelector("#train-results");
     this.schedule = this.form.querySelector("[name=schedule]");
+    this.learners = new Map(meta.algorithms.map((learner) => [learner.name, learner]));
+    this.defaultTrace = meta.default_trace;
+    this.offer(meta);
     /** A function returning the designer's current design, once "Train on it" was pressed. */
     this.designSource = null;
     this.trainedOnDesign = false;
@@ -60,10 +72,23 @@ export class Trainer {
     events.addEventListener("manual", () => this.compare());
   }
 
+  /** Fill the algorithm and schedule pickers from the server's tables; the first is the default. */
+  offer(meta) {
+    const algorithms = meta.algorithms.map((learner) => {
+      const option = new Option(learner.label, learner.name);
+      option.title = learner.summary;
+      return option;
+    });
+    this.form.querySelector("[name=algo]").replaceChildren(...algorithms);
+    this.schedule.replaceChildren(
+      ...meta.schedules.map((name) => new Option(SCHEDULE_WORDS[name]?.label ?? name, name)),
+    );
+  }
+
   /** Enable, label and explain the fields the chosen schedule reads; disable the others. */
   showSchedule() {
     const name = this.schedule.value;
-    const info = SCHEDULES[name];
+    const info = SCHEDULE_WORDS[name] ?? { epsilon: "ε", hint: "" };
     const epsilon = this.form.querySelector("[name=epsilon]");
     epsilon.disabled = name === "random" || name === "softmax";
     this.form.querySelector("#train-epsilon-label").textContent = info.epsilon;
@@ -99,7 +124,7 @@ export class Trainer {
 
   request(design) {
     const data = new FormData(this.form);
-    const body = { algo: data.get("algo"), schedule: data.get("schedule"), trace: 60 };
+    const body = { algo: data.get("algo"), schedule: data.get("schedule"), trace: this.defaultTrace };
     // Disabled fields (those the schedule does not read) are not in the form data: leave them out.
     for (const name of NUMBER_FIELDS) {
       if (data.has(name)) body[name] = data.get(name) === "" ? null : Number(data.get(name));
@@ -157,10 +182,11 @@ export class Trainer {
   show() {
     clearInterval(this.timer);
     const result = this.result;
-    const success = Math.round(result.evaluation.success_rate * 100);
+    const { evaluation, rollout } = result;
+    const success = Math.round(evaluation.success_rate * 100);
     const optimal = result.optimal === null ? "" : result.optimal ? " Its greedy policy is optimal (checked against value iteration)." : " Its greedy policy is not optimal yet: try more episodes or more exploration.";
-    this.status.textContent = `Trained ${count(result.episodes, "episode")} of ${result.algo.replaceAll("_", "-")} in ${result.seconds.toFixed(2)} s (${result.backend}). `
-      + `Its learned path: ${result.path.verdict}. Following its policy, it reached the goal in ${success}% of 100 test runs.${optimal}`;
+    this.status.textContent = `Trained ${count(result.episodes, "episode")} of ${this.learners.get(result.algo).cli_name} in ${result.seconds.toFixed(2)} s (${result.backend}). `
+      + `Its learned path: ${rollout.verdict}. Following its policy, it reached the goal in ${success}% of ${evaluation.episodes} test runs.${optimal}`;
     this.results.hidden = false;
     drawCurve(this.root.querySelector("#train-curve"), result.returns);
     this.drawLearned(this.world.start, []);
@@ -213,23 +239,23 @@ export class Trainer {
   compare() {
     if (!this.result) return;
     const box = this.root.querySelector("#train-compare");
-    const path = this.result.path;
-    const robot = `Trained robot: ${signed(path.total_reward)} in ${path.steps} moves${path.reached_goal ? " (reached the goal)" : ""}.`;
+    const walk = this.result.rollout;
+    const robot = `Trained robot: ${signed(walk.total_reward)} in ${walk.steps} moves${walk.reached_goal ? " (reached the goal)" : ""}.`;
     const mine = this.trainedOnDesign ? undefined : manualBest(this.world.name);
     const you = mine === undefined
       ? " You have not finished this map by hand yet: play it in the simulator (8.9) to compare."
-      : ` Your best by hand on “${this.world.name}”: ${signed(mine)}. ${mine >= path.total_reward ? "You matched or beat the robot!" : "The robot did better: can you find its route?"}`;
+      : ` Your best by hand on “${this.world.name}”: ${signed(mine)}. ${mine >= walk.total_reward ? "You matched or beat the robot!" : "The robot did better: can you find its route?"}`;
     box.textContent = robot + you;
   }
 
   animate() {
     clearInterval(this.timer);
-    const states = this.result.path.path;
+    const states = this.result.path;
     let index = 0;
     const status = this.root.querySelector("#train-path");
     const tick = () => {
       this.drawLearned(states[index], states.slice(0, index + 1));
-      status.textContent = `Step ${index} of ${states.length - 1}` + (index === states.length - 1 ? `: ${this.result.path.verdict}.` : "");
+      status.textContent = `Step ${index} of ${states.length - 1}` + (index === states.length - 1 ? `: ${this.result.rollout.verdict}.` : "");
       index += 1;
       if (index >= states.length) clearInterval(this.timer);
     };

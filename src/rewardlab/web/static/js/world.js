@@ -9,12 +9,42 @@ export const CELL = {
   ".": { emoji: "", word: "empty" },
 };
 export const ROBOT = "🤖";
-export const ARROWS = { up: "↑", right: "→", down: "↓", left: "←" };
 
 /** A number as the lab prints it: "+10", "-1", "0", at most three decimals. */
 export function signed(value) {
   const rounded = Math.round(value * 1000) / 1000;
   return rounded > 0 ? `+${rounded}` : `${rounded === 0 ? 0 : rounded}`;
+}
+
+/** Digits without trailing zeros after the point: "1.50" → "1.5", "2.000" → "2". */
+function trimmed(text) {
+  return text.includes(".") ? text.replace(/0+$/, "").replace(/\.$/, "") : text;
+}
+
+/**
+ * A number as Python's format(value, "+g") writes it, so that the page's sentences are the
+ * library's to the character: six significant digits, ties to even, "+0", "+1e-05".
+ */
+export function plusG(value) {
+  const sign = value < 0 || Object.is(value, -0) ? "-" : "+";
+  if (value === 0) return `${sign}0`;
+  const size = Math.abs(value);
+  let [mantissa, power] = size.toExponential(5).split("e");
+  // toExponential rounds an exact tie up; Python rounds it to the even digit.
+  const [exact, exactPower] = size.toExponential(99).split("e");
+  if (/^50*$/.test(exact.slice(7)) && Number(exact[6]) % 2 === 0) {
+    [mantissa, power] = [exact.slice(0, 7), exactPower];
+  }
+  const exponent = Number(power);
+  if (exponent < -4 || exponent >= 6) {
+    const shown = `${Math.abs(exponent)}`.padStart(2, "0");
+    return `${sign}${trimmed(mantissa)}e${exponent < 0 ? "-" : "+"}${shown}`;
+  }
+  const digits = mantissa.replace(".", "");
+  const fixed = exponent >= 0
+    ? `${digits.slice(0, exponent + 1)}.${digits.slice(exponent + 1)}`
+    : `0.${"0".repeat(-exponent - 1)}${digits}`;
+  return `${sign}${trimmed(fixed)}`;
 }
 
 export function plain(value) {
@@ -70,19 +100,12 @@ export function direction(world, from, to) {
 }
 
 /**
- * What a move did, in the words the CLI uses too: "hit the wall: -5". On a slip the robot
- * asked for `moveName` but went elsewhere, so the direction named is the one it really took
- * (from `from` to the outcome's cell), and the request is named too.
+ * What a move did, in the library's words (`words`: GET /api/meta's `events` and
+ * `slip_prefix`): "hit the wall: -5", "slipped and entered danger: -10". A move also names
+ * the direction `went`, where the robot really went, when it is given: "moved right: -1".
  */
-export function describe(outcome, moveName, world = null, from = null) {
-  const went = outcome.slipped && world && from !== null ? direction(world, from, outcome.nextState) : moveName;
-  const what = {
-    move: `moved ${went ?? moveName}`,
-    wall: "hit the wall",
-    danger: "entered danger",
-    goal: "reached the goal",
-    stay: "nothing happened",
-  }[outcome.event];
-  const slip = outcome.slipped ? `slipped (you asked for ${moveName}) and ` : "";
-  return `${slip}${what}: ${signed(outcome.reward)}`;
+export function describe(outcome, words, went = null) {
+  const message = words.events[outcome.event];
+  const what = outcome.event === "move" && went ? `${message} ${went}` : message;
+  return `${outcome.slipped ? words.slip_prefix : ""}${what}: ${plusG(outcome.reward)}`;
 }
