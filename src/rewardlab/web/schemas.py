@@ -50,8 +50,8 @@ def _whole(value: object) -> object:
 
 
 _AS_WHOLE = BeforeValidator(_whole)
-# The bounds go before the validator, so that the JSON schema shows them as minimum and
-# maximum (after it, pydantic can only check them, not describe them).
+# A bounded integer lists its bounds before this validator: after it, pydantic still checks
+# them but can no longer write them into the JSON schema as minimum and maximum.
 Whole = Annotated[int, _AS_WHOLE]
 """An integer field of a request body (``5`` or ``5.0``, never ``true`` or ``"5"``)."""
 RewardValue = Annotated[float, FIELDS["reward"].field()]

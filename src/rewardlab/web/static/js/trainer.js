@@ -9,8 +9,9 @@ import { World, plain, signed } from "./world.js";
 const NUMBER_FIELDS = ["alpha", "gamma", "epsilon", "epsilon_min", "temperature", "episodes", "seed"];
 
 /**
- * How the page names and explains each exploration schedule the server lists, and what it
- * calls the ε field under it. A schedule missing here is still offered, under its own name.
+ * How the page names and explains each exploration schedule the server lists, what it calls
+ * the ε field under it and whether that field is read. A schedule missing here is still
+ * offered, under its own name.
  */
 const SCHEDULE_WORDS = {
   constant: {
@@ -31,11 +32,13 @@ const SCHEDULE_WORDS = {
   random: {
     label: "always random",
     epsilon: "ε (not used: always 1)",
+    ignoresEpsilon: true,
     hint: "Always random: every move is a random one (as if ε = 1), like the chapter's 8.13 example. Q-learning still learns useful values, because its update uses the best next value, not the move the robot takes next.",
   },
   softmax: {
     label: "softmax",
     epsilon: "ε (not used by softmax)",
+    ignoresEpsilon: true,
     hint: "Softmax: there is no ε. The robot picks each move with a probability that grows with its Q-value, ∝ exp(Q / τ). A high temperature τ makes the choice nearly random; a low τ almost always takes the best move.",
   },
 };
@@ -90,7 +93,7 @@ export class Trainer {
     const name = this.schedule.value;
     const info = SCHEDULE_WORDS[name] ?? { epsilon: "ε", hint: "" };
     const epsilon = this.form.querySelector("[name=epsilon]");
-    epsilon.disabled = name === "random" || name === "softmax";
+    epsilon.disabled = Boolean(info.ignoresEpsilon);
     this.form.querySelector("#train-epsilon-label").textContent = info.epsilon;
     for (const label of this.form.querySelectorAll("[data-for-schedule]")) {
       const used = label.dataset.forSchedule.split(" ").includes(name);
