@@ -1,4 +1,4 @@
-"""The public surface DESIGN.md promises, and nothing that merely leaks."""
+"""The public surface docs/architecture.md promises ("Public surface"), and nothing that merely leaks."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 import rewardlab
 
-DESIGN_NAMES = {
+PUBLIC_NAMES = {
     "GridWorld",
     "LineWorld",
     "Rewards",
@@ -23,7 +23,7 @@ DESIGN_NAMES = {
 
 
 def test_all_lists_the_design_names_and_each_resolves() -> None:
-    assert set(rewardlab.__all__) >= DESIGN_NAMES
+    assert set(rewardlab.__all__) >= PUBLIC_NAMES
     for name in rewardlab.__all__:
         assert getattr(rewardlab, name) is not None
     public = {n for n in vars(rewardlab) if not n.startswith("_")}

@@ -10,7 +10,7 @@ import rewardlab as rl
 from rewardlab.envs.convert import as_mdp
 from rewardlab.envs.mazes import generate_maze
 from rewardlab.envs.mdp import TabularMDP
-from rewardlab.planning.result import optimal_action_mask
+from rewardlab.planning.greedy import optimal_action_mask
 from rewardlab.planning.value_iteration import q_from_v
 
 

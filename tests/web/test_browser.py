@@ -294,9 +294,8 @@ def test_tied_best_moves_are_marked_in_the_policy_grid(lab: Page) -> None:
     grid = lab.get_by_test_id("policy-grid")
     # After one episode the far corner has never been tried: all four moves tie at 0, and
     # the cell shows every arrow the map's tables give (up, right, down, left).
-    arrows = lab.evaluate("async () => (await (await fetch('/api/maps/chapter')).json()).arrows")
     corner = grid.locator("td[data-state='23']")
-    expect(corner.locator(".arrow.tie")).to_have_text("=" + "".join(arrows))
+    expect(corner.locator(".arrow.tie")).to_have_text("=↑→↓←")
     expect(corner).to_contain_text("best moves tie: up or right or down or left")
     expect(grid.locator("caption")).to_contain_text("“=” with several arrows: a tie")
 

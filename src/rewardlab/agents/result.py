@@ -13,8 +13,8 @@ from rewardlab.agents.config import TDConfig
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import ConfigError, ConvergenceError
 from rewardlab.limits import step_cap
+from rewardlab.planning.greedy import greedy_policy, optimal_action_mask
 from rewardlab.planning.paths import Rollout, greedy_rollout
-from rewardlab.planning.result import greedy_policy, optimal_action_mask
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 from rewardlab.envs.mdp import Event, TabularMDP
 from rewardlab.limits import step_cap
-from rewardlab.planning.result import optimal_action_mask
+from rewardlab.planning.greedy import optimal_action_mask
 
 
 def _steps(n: int) -> str:

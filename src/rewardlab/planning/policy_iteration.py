@@ -8,8 +8,9 @@ import numpy as np
 
 from rewardlab.envs.convert import as_mdp
 from rewardlab.errors import ConvergenceError
+from rewardlab.planning.greedy import optimal_action_mask
 from rewardlab.planning.reach import policy_toward_an_end
-from rewardlab.planning.result import PlanResult, optimal_action_mask
+from rewardlab.planning.result import PlanResult
 from rewardlab.planning.value_iteration import check_gamma, policy_evaluation
 
 

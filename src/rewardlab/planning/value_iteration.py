@@ -11,7 +11,8 @@ from rewardlab.checks import unit_interval
 from rewardlab.envs.convert import as_mdp
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import ConfigError, ConvergenceError
-from rewardlab.planning.result import PlanResult, greedy_policy
+from rewardlab.planning.greedy import greedy_policy
+from rewardlab.planning.result import PlanResult
 
 
 def check_gamma(gamma: float) -> float:

@@ -118,9 +118,8 @@ class MapOut(BaseModel):
     slip: float
     max_steps: int
     action_names: list[str]
-    arrows: list[str] = []
-    """One arrow per action, in action order, for drawing policies (left empty, the page
-    draws the best move's name in words only)."""
+    arrows: list[str]
+    """One arrow per action, in action order, for drawing policies."""
     next_state: list[list[list[int]]]
     """Outcome tables shaped ``[state][action][k]``."""
     prob: list[list[list[float]]]
