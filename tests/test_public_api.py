@@ -1,4 +1,4 @@
-"""The public surface docs/architecture.md promises ("Public surface"), and nothing that merely leaks."""
+"""The public surface (docs/architecture.md, "Public surface"), and nothing that merely leaks."""
 
 from __future__ import annotations
 
