@@ -11,7 +11,7 @@ from rewardlab.envs.layout import parse_layout
 from rewardlab.envs.maps import BUILTIN_MAPS, LINE_MAPS, map_names, map_summary
 from rewardlab.errors import ConfigError, LayoutError
 from rewardlab.limits import WEB_MAX_SIDE, WEB_MIN_SIDE
-from rewardlab.web.schemas import CompileIn, RewardsIn, WorldIn
+from rewardlab.web.schemas import CompileIn, DesignIn, WorldIn
 
 _EVENT_LABELS = [event.label for event in sorted(Event)]
 
@@ -26,43 +26,34 @@ def builtin(name: str) -> World:
     return load_map(name)
 
 
-def designed(text: str, rewards: RewardsIn | None, **rules: Any) -> GridWorld:
-    """A world from designed map text, held to the web lab's sides (``rewardlab.limits``)."""
+def designed(spec: WorldIn | CompileIn | DesignIn, name: str = "custom") -> GridWorld:
+    """A world from a request's designed map text and rules, held to the web lab's sides."""
+    assert spec.text is not None, "only called for a request that carries map text"
     try:
-        layout = parse_layout(text, min_side=WEB_MIN_SIDE, max_side=WEB_MAX_SIDE)
+        layout = parse_layout(spec.text, min_side=WEB_MIN_SIDE, max_side=WEB_MAX_SIDE)
     except LayoutError as error:
         raise LayoutError(str(error), field="text") from None
-    table = Rewards(**rewards.model_dump()) if rewards is not None else Rewards()
+    table = Rewards(**spec.rewards.model_dump()) if spec.rewards is not None else Rewards()
+    rules: dict[str, Any] = {"danger": spec.danger, "slip": spec.slip, "max_steps": spec.max_steps}
     return GridWorld(
-        layout=layout, rewards=table, **{k: v for k, v in rules.items() if v is not None}
+        layout=layout,
+        rewards=table,
+        name=name,
+        **{key: value for key, value in rules.items() if value is not None},
     )
 
 
 def world_from(spec: WorldIn) -> World:
     """The world a solve or train request asks for."""
     if spec.text is not None:
-        return designed(
-            spec.text,
-            spec.rewards,
-            danger=spec.danger,
-            slip=spec.slip,
-            max_steps=spec.max_steps,
-            name="design",
-        )
+        return designed(spec, "design")
     world = builtin(spec.map).with_rules(danger=spec.danger, slip=spec.slip)
     rewards = Rewards(**spec.rewards.model_dump()) if spec.rewards is not None else None
     return world.replace(rewards=rewards, max_steps=spec.max_steps)
 
 
 def compiled(spec: CompileIn) -> GridWorld:
-    return designed(
-        spec.text,
-        spec.rewards,
-        danger=spec.danger,
-        slip=spec.slip,
-        max_steps=spec.max_steps,
-        name=spec.name,
-    )
+    return designed(spec, spec.name)
 
 
 def _summary(world: World) -> str:

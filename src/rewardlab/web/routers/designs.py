@@ -48,13 +48,7 @@ def list_designs(store: StoreDep) -> dict[str, Any]:
 @router.post("", response_model=DesignOut, responses=refusals(400, 422))
 def save_design(design: DesignIn, store: StoreDep) -> dict[str, Any]:
     """Save a design after checking it is a valid map with valid rules (same name: replaced)."""
-    world = worlds.designed(
-        design.text,
-        design.rewards,
-        danger=design.danger,
-        slip=design.slip,
-        max_steps=design.max_steps,
-    )
+    world = worlds.designed(design)
     saved = store.save_design(
         design.name.strip(), world.layout.to_text(), world.rewards.as_dict(), _rules(world)
     )
