@@ -26,6 +26,7 @@ from rewardlab.envs.render import draw_grid
 from rewardlab.envs.rewards import DangerMode, Rewards, Shaping, parse_choice
 from rewardlab.envs.rules import RULES, refuse_unknown, rule_changes
 from rewardlab.errors import ConfigError
+from rewardlab.limits import DEFAULT_MAX_STEPS
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -48,7 +49,7 @@ class GridWorld:
     shaping: Shaping = Shaping.NONE
     shaping_gamma: float = 0.9
     """The γ that potential-based shaping is built for (match the learner's γ)."""
-    max_steps: int = 100
+    max_steps: int = DEFAULT_MAX_STEPS
     """Time limit: episodes are truncated (not terminated) after this many steps."""
     name: str = "custom"
 

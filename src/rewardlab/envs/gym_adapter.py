@@ -17,6 +17,7 @@ from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.lineworld import LineWorld
 from rewardlab.envs.maps import LINE_MAPS, World, load_map
 from rewardlab.envs.mdp import Event, describe
+from rewardlab.limits import DEFAULT_MAX_STEPS
 
 
 class TabularEnv(gym.Env[Any, Any]):
@@ -124,7 +125,7 @@ class LineWorldEnv(TabularEnv):
         danger: int | None = None,
         *,
         rewards: Any = None,
-        max_steps: int = 100,
+        max_steps: int = DEFAULT_MAX_STEPS,
         render_mode: str | None = None,
     ) -> None:
         settings: dict[str, Any] = dict(

@@ -24,6 +24,7 @@ from rewardlab.envs.render import draw_line
 from rewardlab.envs.rewards import Rewards
 from rewardlab.envs.rules import refuse_unknown, rule_changes
 from rewardlab.errors import ConfigError
+from rewardlab.limits import DEFAULT_MAX_STEPS
 
 
 def _chapter_rewards() -> Rewards:
@@ -46,7 +47,7 @@ class LineWorld:
     danger: int | None = None
     start: int = 0
     rewards: Rewards = field(default_factory=_chapter_rewards)
-    max_steps: int = 100
+    max_steps: int = DEFAULT_MAX_STEPS
     name: str = "line"
 
     def __post_init__(self) -> None:
