@@ -50,6 +50,7 @@ def monte_carlo(
     rng = training_rng(seed)
     n_actions = mdp.n_actions
     world = as_lists(world_arrays(mdp))
+    # Monte Carlo has no kernel code (−1): it reads only the exploration settings and the cap.
     settings = learner_settings(-1, config, step_cap(config.max_steps, mdp.max_steps))
     q = [config.q_init] * (mdp.n_states * n_actions)
     buf, at = [0.0] * kernel.RNG_BLOCK, kernel.RNG_BLOCK
