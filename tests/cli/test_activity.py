@@ -6,8 +6,17 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from .conftest import Run
+
+CHAPTER_GRID = "S . . . .\n. . X . .\n. X . . .\n. . . X .\n. . . . G\n"
+
+
+def _row(out: str, event: str) -> list[str]:
+    """The cells of the reward table's row for ``event``."""
+    line = next(line for line in out.splitlines() if line.startswith(f"│ {event} "))
+    return [cell.strip() for cell in line.strip("│").split("│")]
 
 
 def test_activity_1_with_the_chapter_rewards_passes(run: Run) -> None:
@@ -15,24 +24,108 @@ def test_activity_1_with_the_chapter_rewards_passes(run: Run) -> None:
         "activity", "1", "--goal", "10", "--step", "-1", "--wall", "-5", "--danger", "-10"
     )
     assert (code, err) == (0, "")
-    assert "reaches the goal in 12 steps (total reward -1)" in out
+    assert " ✔ it reaches the goal in 12 steps, the shortest route (total reward -1)" in out
+    assert _row(out, "danger") == ["danger", "steps on danger (X)", "-10", "--danger"]
     assert out.rstrip().endswith("passed")
 
 
+def test_activity_1_goal_4_arrives_in_12_steps_and_warns_of_nothing(run: Run) -> None:
+    code, out, err = run("activity", "1", "--goal", "4")
+    assert (code, err) == (0, "")
+    assert "staying safe" not in out and " ! " not in out
+    assert " ✔ it reaches the goal in 12 steps, the shortest route (total reward -7)" in out
+    assert _row(out, "goal") == ["goal", "reaches the goal (G)", "+4", "--goal"]
+    assert _row(out, "step") == ["step", "moves to a normal cell", "-1", "default"]
+    assert "What the best robot does under this table (value iteration, γ = 0.9):" in out
+
+
+def test_activity_1_reads_a_reward_table_file(run: Run, tmp_path: Path) -> None:
+    mine = tmp_path / "my-rewards.json"
+    mine.write_text('{"goal": 10, "step": -1, "wall": 0, "danger": -10}', encoding="utf-8")
+    code, out, err = run("activity", "1", "--table", str(mine))
+    assert (code, err) == (1, "")
+    assert _row(out, "wall") == ["wall", "bumps into a wall or the edge", "+0", "my-rewards.json"]
+    assert (
+        " ✘ it never arrives: it bumps into the edge of the map (↑) at row 1, column 1 over and "
+        "over, on purpose, +0 each time; under your table that is worth more to it than reaching "
+        "the goal 12 moves away"
+    ) in out
+    assert out.rstrip().endswith("not yet: fix the ✘ lines")
+
+
+def test_activity_1_options_override_the_table_file(run: Run, tmp_path: Path) -> None:
+    mine = tmp_path / "mine.csv"
+    mine.write_text("event,reward,reason\ngoal,10,arrive\nwall,0,free bumps\n", encoding="utf-8")
+    code, out, _ = run("activity", "1", "--table", str(mine), "--wall", "-3", "--json")
+    report = json.loads(out)
+    assert code == 0 and report["passed"] is True and report["steps"] == 12
+    assert report["rewards"]["wall"] == -3.0
+    assert report["sources"] == {"goal": "mine.csv", "wall": "--wall"}
+    assert report["defaults_used"] == ["step", "danger"]
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "error"),
+    [
+        (
+            "t.json",
+            '{"goal": 10, "charging": 5}',
+            "t.json: unknown event 'charging'; a reward table names goal, step, wall, danger, "
+            "small_goal",
+        ),
+        (
+            "t.csv",
+            "goal,lots\n",
+            "t.csv line 1: the reward for 'goal' must be a number, got 'lots'",
+        ),
+    ],
+)
+def test_activity_1_bad_table_file_is_one_line_and_exit_2(
+    run: Run, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, name: str, text: str, error: str
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / name).write_text(text, encoding="utf-8")
+    assert run("activity", "1", "--table", name) == (2, "", f"error: {error}\n")
+
+
 def test_activity_1_with_a_reward_per_move_fails_with_exit_1(run: Run) -> None:
-    code, out, _ = run("activity", "1", "--step", "1", "--json")
+    code, out, _ = run("activity", "1", "--step", "2", "--json")
     report = json.loads(out)
     assert code == 1 and report["passed"] is False
-    assert report["rewards"]["step"] == 1.0 and report["reached_goal"] is False
+    assert report["rewards"]["step"] == 2.0 and report["reached_goal"] is False
+    assert report["findings"][0]["message"].startswith("it never arrives: it goes back and forth")
 
 
 def test_activity_2_draws_the_path_of_a_map_file(run: Run, tmp_path: Path) -> None:
     grid = tmp_path / "mine.txt"
-    grid.write_text("S . . . .\n. . X . .\n. X . . .\n. . . X .\n. . . . G\n", encoding="utf-8")
+    grid.write_text(CHAPTER_GRID, encoding="utf-8")
     code, out, _ = run("activity", "2", str(grid))
     assert code == 0
-    assert "reaches the goal in 8 steps (total reward +3)" in out
+    assert "it reaches the goal in 8 steps, the shortest route (total reward +3)" in out
     assert "→  →  →  →  ↓" in out
+
+
+def test_activity_2_checks_the_reward_table_too(run: Run, tmp_path: Path) -> None:
+    grid = tmp_path / "mine.txt"
+    grid.write_text(CHAPTER_GRID, encoding="utf-8")
+    code, out, _ = run("activity", "2", str(grid), "--danger", "5")
+    assert code == 1
+    assert _row(out, "danger") == ["danger", "steps on danger (X)", "+5", "--danger"]
+    assert (
+        " ✘ it never arrives: it steps into danger at row 2, column 3 over and over, on purpose, "
+        "+4 each time; under your table that is worth more to it than reaching the goal 8 moves "
+        "away"
+    ) in out
+    # The map's own checks come first, then the table and what the robot does with it.
+    lines = out.splitlines()
+    assert lines[1:3] == [
+        " ✔ the map follows the rules: rectangular, one start, a reachable goal",
+        " ✔ 3 danger cells",
+    ]
+    table = tmp_path / "safe.toml"
+    table.write_text("danger = -20\n", encoding="utf-8")
+    code, out, _ = run("activity", "2", str(grid), "--table", str(table), "--json")
+    assert code == 0 and json.loads(out)["rewards"]["danger"] == -20.0
 
 
 def test_activity_2_broken_map_exits_1_with_the_rule(run: Run, tmp_path: Path) -> None:
@@ -41,6 +134,8 @@ def test_activity_2_broken_map_exits_1_with_the_rule(run: Run, tmp_path: Path) -
     code, out, _ = run("activity", "2", str(grid), "--json")
     assert code == 1
     assert json.loads(out)["findings"][0]["message"].startswith("row 1, column 3: found 'Q'")
+    code, out, _ = run("activity", "2", str(grid))
+    assert "Your reward table is tried once the map follows the rules." in out
 
 
 def test_activity_3_checks_a_saved_table(run: Run, tmp_path: Path) -> None:
@@ -51,6 +146,45 @@ def test_activity_3_checks_a_saved_table(run: Run, tmp_path: Path) -> None:
     assert code == 1 and "wrong way round" in out
 
 
+def test_activity_3_accepts_an_optimistic_start(run: Run, tmp_path: Path) -> None:
+    np.save(tmp_path / "optimistic.npy", np.full((6, 4), 5.0))
+    code, out, _ = run("activity", "3", str(tmp_path / "optimistic.npy"))
+    assert code == 0 and out.rstrip().endswith("passed")
+    assert " ✔ every value starts at +5: if that is more than any action really earns" in out
+    assert "encourages exploration early on (Sutton & Barto §2.6)" in out
+
+
+@pytest.mark.parametrize(
+    ("args", "error"),
+    [
+        (
+            ("3", "q.npy", "--goal", "3"),
+            "--goal does not apply to activity 3; it takes FILE and --json",
+        ),
+        (
+            ("3", "q.npy", "--gamma", "0.5"),
+            "--gamma does not apply to activity 3; it takes FILE and --json",
+        ),
+        (
+            ("1", "my-rewards.json"),
+            "FILE does not apply to activity 1; it takes --table, --goal, --step, --wall, "
+            "--danger, --small-goal, --map, --gamma and --json; give a reward table file with "
+            "--table FILE",
+        ),
+        (
+            ("2", "grid.txt", "--map", "chapter"),
+            "--map does not apply to activity 2; it takes FILE, --table, --goal, --step, --wall, "
+            "--danger, --small-goal, --gamma and --json",
+        ),
+        (("4", "--step", "-1"), "--step does not apply to activity 4; it takes only --json"),
+    ],
+)
+def test_options_an_activity_does_not_use_are_refused_by_name(
+    run: Run, args: tuple[str, ...], error: str
+) -> None:
+    assert run("activity", *args) == (2, "", f"error: {error}\n")
+
+
 def test_activity_usage_errors_exit_2_with_one_line(run: Run) -> None:
     code, out, err = run("activity", "3")
     assert (code, out) == (2, "")
@@ -58,8 +192,16 @@ def test_activity_usage_errors_exit_2_with_one_line(run: Run) -> None:
         "error: activity 3 checks a file: rewardlab activity 3 FILE "
         "(your Q-table saved with np.save)\n"
     )
-    code, _, err = run("activity", "9")
-    assert code == 2 and "there is no activity 9" in err
+
+
+@pytest.mark.parametrize("number", ["5", "0"])
+def test_no_such_activity_points_to_the_mini_project(run: Run, number: str) -> None:
+    assert run("activity", number) == (
+        2,
+        "",
+        f"error: there is no activity {number}; the chapter has activities 1 to 4, and the mini "
+        "project, the Robot Path Learner, is `rewardlab path`\n",
+    )
 
 
 def test_activity_4_points_to_the_experiments(run: Run) -> None:
@@ -71,20 +213,29 @@ def test_activity_1_without_values_says_it_checked_the_default_table(run: Run) -
     code, out, err = run("activity", "1")
     assert (code, err) == (0, "")
     lines = out.splitlines()
-    assert lines[1] == (
+    assert lines[:2] == [
+        "Activity 1: Reward table on the classroom map",
         "No values given, so this checks the chapter's default table (goal +10, step -1, "
-        "wall -5, danger -10). Give your own, e.g.: rewardlab activity 1 --goal 20 --step -1 "
-        "--wall -3 --danger -15"
-    )
-    assert lines[-1] == "passed (the chapter's default table, not yours)"
+        "wall -5, danger -10). Give your own: rewardlab activity 1 --table my-rewards.json, or "
+        "e.g. --goal 20 --step -1 --wall -3 --danger -15",
+    ]
+    assert lines[-1] == "passed (the default table, not yours)"
 
 
 def test_activity_1_names_the_values_left_at_their_default(run: Run) -> None:
     code, out, _ = run("activity", "1", "--goal", "5", "--danger", "-20")
     assert code == 0
-    assert out.splitlines()[1] == (
-        "Not given (--step --wall), so the chapter's defaults are used: step -1, wall -5."
-    )
+    assert _row(out, "wall") == ["wall", "bumps into a wall or the edge", "-5", "default"]
+    assert _row(out, "danger")[2:] == ["-20", "--danger"]
     assert out.rstrip().endswith("\npassed")
     code, out, _ = run("activity", "1", "--goal", "5", "--json")
     assert json.loads(out)["defaults_used"] == ["step", "wall", "danger"]
+
+
+def test_activity_help_documents_the_table_file(run: Run) -> None:
+    code, out, _ = run("activity", "--help")
+    flat = " ".join(out.replace("│", " ").split())
+    assert code == 0
+    assert "--table" in flat and ".toml" in flat and ".csv" in flat
+    assert "Events: goal, step, wall, danger, small_goal" in flat
+    assert "Robot Path Learner, is rewardlab path" in flat

@@ -1,4 +1,8 @@
-"""The activity checkers: what they accept, what they flag, and the advice they give."""
+"""The activity checkers: what they accept, what they flag, and the advice they give.
+
+Every finding on a reward table is read off what the optimal robot does under it, so
+these tests pin the walks (steps, routes, totals) as well as the words.
+"""
 
 from __future__ import annotations
 
@@ -10,76 +14,193 @@ import pytest
 
 from rewardlab.envs.rewards import Rewards
 from rewardlab.errors import ConfigError
-from rewardlab.lessons.activities import check_grid, check_q_table, check_reward_table, load_table
+from rewardlab.lessons.activities import (
+    ActivityReport,
+    check_grid,
+    check_q_table,
+    check_reward_table,
+    load_table,
+)
 
 CHAPTER_GRID = "S . . . .\n. . X . .\n. X . . .\n. . . X .\n. . . . G\n"
+SHORTEST = "it reaches the goal in 12 steps, the shortest route"
 
 
-def _levels(report: object) -> list[str]:
-    return [f.level for f in report.findings]  # type: ignore[attr-defined]
+def _levels(report: ActivityReport) -> list[str]:
+    return [f.level for f in report.findings]
+
+
+def _messages(report: ActivityReport, level: str | None = None) -> list[str]:
+    return [f.message for f in report.findings if level is None or f.level == level]
 
 
 def test_the_chapter_table_passes_on_the_classroom() -> None:
     report = check_reward_table(Rewards())
-    assert report.passed and _levels(report) == ["ok"] * 5
+    assert report.passed and _levels(report) == ["ok", "ok"]
     # Door (0, 0) to charging station (5, 7): 7 moves right, 5 down, 11 × −1 + 10.
     assert (report.details["steps"], report.details["total_reward"]) == (12, -1.0)
+    assert report.details["shortest_steps"] == 12
     assert report.details["reached_goal"] and not report.details["enters_danger"]
     assert report.drawing.splitlines()[0].split() == ["→"] * 7 + ["↓"]
+    assert _messages(report) == [f"{SHORTEST} (total reward -1)", "it never steps on danger"]
 
 
-def test_a_reward_per_move_is_a_problem_and_the_robot_never_arrives() -> None:
-    report = check_reward_table({"goal": 10, "step": 1, "wall": -5, "danger": -10})
-    assert not report.passed
-    problems = [f.message for f in report.findings if f.level == "problem"]
-    assert len(problems) == 2
-    assert "wandering forever" in problems[0]
-    assert "goes round in circles" in problems[1]
-    assert report.details["reached_goal"] is False
+def test_a_small_goal_reward_still_arrives_by_the_shortest_route_without_a_warning() -> None:
+    # The old check warned "staying safe matters more than arriving" from the numbers alone
+    # (goal +4 next to danger −10), yet the best robot arrives just as before.
+    report = check_reward_table({"goal": 4})
+    assert report.passed and _levels(report) == ["ok", "ok"]
+    assert _messages(report)[0] == f"{SHORTEST} (total reward -7)"
+    assert report.details["rewards"]["goal"] == 4.0
+    assert report.details["defaults_used"] == ["step", "wall", "danger"]
+
+
+def test_a_negative_goal_still_works_when_ending_the_episode_stops_the_costs() -> None:
+    # goal −5 "must be positive", said the old check; arriving still beats −1 a move forever.
+    report = check_reward_table({"goal": -5})
+    assert report.passed
+    assert _messages(report)[0] == f"{SHORTEST} (total reward -16)"
 
 
 @pytest.mark.parametrize(
-    ("changes", "advice"),
+    ("given", "problem", "steps"),
     [
-        ({"wall": -1.0}, "bumping is as good as moving"),
-        ({"danger": -2.0}, "milder than a wall"),
-        ({"step": 0.0}, "costs nothing"),
-        ({"goal": 2.0, "danger": -10.0}, "small next to the danger penalty"),
+        (
+            {"step": 2},
+            "it never arrives: it goes back and forth between row 1, column 8 and row 2, column 8 "
+            "forever, +4 each time; under your table that is worth more to it than reaching the "
+            "goal 12 moves away",
+            9,
+        ),
+        (
+            {"wall": 0},
+            "it never arrives: it bumps into the edge of the map (↑) at row 1, column 1 over and "
+            "over, on purpose, +0 each time; under your table that is worth more to it than "
+            "reaching the goal 12 moves away",
+            1,
+        ),
+        (
+            {"goal": -20},
+            "it never arrives: it goes back and forth between row 1, column 8 and row 2, column 8 "
+            "forever, -2 each time; under your table that is worth more to it than reaching the "
+            "goal 12 moves away",
+            9,
+        ),
+        (
+            {"danger": 5},
+            "it never arrives: it steps into danger at row 5, column 3 over and over, on purpose, "
+            "+4 each time; under your table that is worth more to it than reaching the goal 12 "
+            "moves away",
+            8,
+        ),
     ],
 )
-def test_questionable_orders_get_advice_not_failure(changes: dict[str, float], advice: str) -> None:
-    report = check_reward_table(Rewards(**changes))
+def test_a_robot_that_never_arrives_is_a_problem_saying_what_it_does_instead(
+    given: dict[str, float], problem: str, steps: int
+) -> None:
+    report = check_reward_table(given)
+    assert not report.passed
+    assert _messages(report, "problem") == [problem]
+    assert report.details["reached_goal"] is False and report.details["loop"] is True
+    assert report.details["steps"] == steps
+
+
+def test_when_wandering_ties_with_arriving_the_robot_arrives_with_advice() -> None:
+    # γ = 1 and free moves: the goal is worth +10 now or later, so going back and forth is
+    # one of the best moves too; the walk arrives, and the advice says why a learner may not.
+    report = check_reward_table({"step": 0}, gamma=1.0)
     assert report.passed
-    assert [f.message for f in report.findings if f.level == "advice" and advice in f.message]
+    assert _messages(report, "ok")[0] == f"{SHORTEST} (total reward +10)"
+    assert _messages(report, "advice") == [
+        "but wandering scores just as well as arriving: taking the first of its equally good "
+        "moves, it goes back and forth between row 1, column 8 and row 2, column 8 forever, so a "
+        "robot that learns these values may never arrive; with γ = 1 arriving later is worth as "
+        "much as now: a cost per move makes it hurry"
+    ]
+    assert report.details["dawdling_scores_as_well"] is True
 
 
 def test_whether_the_best_route_crosses_danger_depends_on_gamma() -> None:
     # detour: 4 moves straight through one danger cell, or 12 moves round the wall of it.
     short_sighted = check_reward_table(Rewards(), map_name="detour", gamma=0.9)
-    assert short_sighted.details["enters_danger"] and short_sighted.details["steps"] == 4
-    assert any("crosses danger" in f.message for f in short_sighted.findings)
+    assert short_sighted.details["danger_cells"] == [10]
+    assert (short_sighted.details["steps"], short_sighted.details["shortest_safe_steps"]) == (4, 12)
+    assert _messages(short_sighted) == [
+        "it reaches the goal in 4 steps, the shortest route (total reward -2)",
+        "it walks through danger at row 3, column 1 to save 8 steps over the safe route "
+        "(12 steps): make danger more negative if it must keep off it",
+    ]
     patient = check_reward_table(Rewards(), map_name="detour", gamma=0.99)
-    assert not patient.details["enters_danger"] and patient.details["steps"] == 12
-    assert not any(f.level == "advice" for f in patient.findings)
+    assert patient.details["steps"] == 12 and not patient.details["enters_danger"]
+    assert _messages(patient) == [
+        "it reaches the goal in 12 steps (total reward -1): 8 more than the shortest route (4), "
+        "to keep off danger",
+        "it never steps on danger",
+    ]
 
 
-def test_wrong_signs_are_problems() -> None:
-    report = check_reward_table(Rewards(goal=-10.0, wall=1.0, danger=0.0))
-    messages = [f.message for f in report.findings if f.level == "problem"]
-    assert any("must be positive" in m for m in messages)
-    assert any("invalid moves need a penalty" in m for m in messages)
-    assert any("needs a large penalty" in m for m in messages)
+def test_the_small_goal_is_a_named_event() -> None:
+    settles = check_reward_table({"small_goal": 9}, map_name="two-goals")
+    assert _messages(settles) == [
+        "it reaches the small goal in 2 steps, the shortest route (total reward +8)",
+        "it settles for the small goal (g) rather than the goal (G)",
+    ]
+    unused = check_reward_table({"small_goal": 9})
+    assert _messages(unused, "advice") == [
+        "small_goal plays no part here: the classroom map has no small goal (g)"
+    ]
+
+
+def test_on_a_slippery_map_the_finding_is_how_often_it_arrives() -> None:
+    # Exact, not sampled: 200,000 simulated episodes of the same policy gave 72.8 %.
+    report = check_reward_table(None, map_name="slippery")
+    assert report.passed and report.details["arrival_chance"] == pytest.approx(0.7298, abs=1e-3)
+    assert _messages(report) == [
+        "its moves may slip, so the path drawn is only what it aims for: its best moves reach "
+        "the goal 73% of the time within 100 steps"
+    ]
+
+
+def test_gamma_one_with_a_reward_per_move_has_no_best_robot() -> None:
+    report = check_reward_table({"step": 1}, gamma=1.0)
+    assert not report.passed and report.drawing == ""
+    assert _messages(report)[0].startswith(
+        "there is no best robot to show: value iteration did not converge"
+    )
+
+
+def test_an_unknown_event_is_refused_by_name() -> None:
+    with pytest.raises(ConfigError) as error:
+        check_reward_table({"gaol": 10})
+    assert str(error.value) == (
+        "unknown event 'gaol'; a reward table names goal, step, wall, danger, small_goal"
+    )
 
 
 def test_grid_design_report_and_optimal_path(tmp_path: Path) -> None:
     path = tmp_path / "grid.txt"
     path.write_text(CHAPTER_GRID, encoding="utf-8")
     report = check_grid(path)
-    assert report.passed and _levels(report) == ["ok", "ok", "ok"]
+    assert report.passed and _levels(report) == ["ok"] * 4
+    assert [f.about for f in report.findings] == ["map", "map", "", ""]
     assert report.findings[1].message == "3 danger cells"
     assert (report.details["steps"], report.details["total_reward"]) == (8, 3.0)
     assert report.details["path"] == [0, 1, 2, 3, 4, 9, 14, 19, 24]
     assert report.drawing.splitlines()[-1].split()[-1] == "🏁"
+
+
+def test_a_grid_gets_the_same_reward_table_findings_as_activity_1() -> None:
+    # Activity 2 used to give only a path verdict; now the table is checked by the same code.
+    grid = check_grid(CHAPTER_GRID, rewards={"danger": 5})
+    table = check_reward_table({"danger": 5}, map_name="chapter")
+    robot = [f for f in grid.findings if f.about != "map"]
+    assert robot == table.findings
+    assert _messages(grid, "problem") == [
+        "it never arrives: it steps into danger at row 2, column 3 over and over, on purpose, "
+        "+4 each time; under your table that is worth more to it than reaching the goal 8 moves "
+        "away"
+    ]
+    assert grid.details["rewards"]["danger"] == 5.0 and grid.details["given"] == ["danger"]
 
 
 def test_grid_that_breaks_a_rule_is_reported_with_the_parser_message() -> None:
@@ -93,8 +214,7 @@ def test_grid_that_breaks_a_rule_is_reported_with_the_parser_message() -> None:
 def test_grid_other_than_five_by_five_without_danger_gets_advice() -> None:
     report = check_grid("S . G\n")
     assert report.passed
-    advice = [f.message for f in report.findings if f.level == "advice"]
-    assert advice == [
+    assert _messages(report, "advice") == [
         "the map is 1 × 3; the activity asks for 5 × 5",
         "there is no danger cell; the activity asks for some (mark them 'X')",
     ]
@@ -108,6 +228,30 @@ def test_missing_grid_file_is_a_config_error(tmp_path: Path) -> None:
 def test_q_table_of_zeros_passes() -> None:
     report = check_q_table(np.zeros((6, 4)))
     assert report.passed and _levels(report) == ["ok", "ok", "ok"]
+    assert report.findings[2].message == "every value starts at zero: the robot knows nothing yet"
+
+
+@pytest.mark.parametrize(
+    ("table", "start"),
+    [
+        (np.full((6, 4), 5.0), "every value starts at +5: if that is more than any action really "
+         "earns, these are optimistic initial values; every action the robot tries disappoints "
+         "it, so it tries the others too, which encourages exploration early on (Sutton & Barto "
+         "§2.6). Python's train(..., q_init=5) starts the same way"),
+        (np.full((6, 4), -2.0), "every value starts at -2: if that is less than the actions "
+         "really earn, the first action that pays more looks better than all untried ones, so a "
+         "greedy robot keeps repeating it and explores less. Python's train(..., q_init=-2) "
+         "starts the same way"),
+        (np.eye(6, 4), "the values start unequal, from +0 to +1: the robot starts with "
+         "preferences, and until it learns, a greedy robot picks each row's largest value (in "
+         "state 0: up); learning moves every value toward what the action really earns"),
+    ],
+)  # fmt: skip
+def test_any_finite_q_table_start_passes_and_is_explained(table: np.ndarray, start: str) -> None:
+    # The chapter: "Initially, values can start at zero" (can, not must).
+    report = check_q_table(table)
+    assert report.passed and _levels(report) == ["ok", "ok", "ok"]
+    assert report.findings[2].message == start
 
 
 @pytest.mark.parametrize(
@@ -115,9 +259,9 @@ def test_q_table_of_zeros_passes() -> None:
     [
         (np.zeros((4, 6)), "wrong way round"),
         (np.zeros((5, 2)), "shape (5, 2)"),
-        (np.ones((6, 4)), "24 values are not zero"),
-        (np.eye(6, 4), "4 values are not zero"),
         (np.array([["a"] * 4] * 6), "not real numbers"),
+        (np.full((6, 4), np.nan), "24 values are not finite (nan or inf)"),
+        (np.where(np.eye(6, 4) > 0, np.inf, 0.0), "4 values are not finite"),
     ],
 )
 def test_q_table_problems(table: np.ndarray, message: str) -> None:
@@ -154,6 +298,13 @@ def test_a_reward_table_is_tried_on_the_line_map_and_its_path_drawn() -> None:
     report = check_reward_table(Rewards(), map_name="line")
     assert report.passed and report.details["path"] == [0, 1, 2, 3, 4]
     assert report.drawing == "→  →  →  →  🏁\n0  1  2  3  4 \n"
-    assert report.findings[-1].message == (
-        "the best robot on the line map reaches the goal in 4 steps (total reward +7)"
-    )
+    assert _messages(report) == [
+        "it reaches the goal in 4 steps, the shortest route (total reward +7)"
+    ]
+
+
+def test_a_partial_table_keeps_the_maps_own_defaults() -> None:
+    # The line's own wall penalty is the chapter's −1 (8.13), the cliff's goal −1.
+    assert check_reward_table({"goal": 5}, map_name="line").details["rewards"]["wall"] == -1.0
+    cliff = check_reward_table({"danger": -50}, map_name="cliff").details["rewards"]
+    assert (cliff["goal"], cliff["danger"]) == (-1.0, -50.0)

@@ -1,20 +1,31 @@
 """Checkers for the chapter's hands-on activities (8.16), with advice a learner can act on.
 
-- Activity 1, reward table: the signs and the order of the values, then the proof: the
-  optimal robot on the classroom map under *your* table (does it reach the charging
-  station, does it cross the wet floor?).
+- Activity 1, reward table: the learner's table (options, or a ``.json``/``.toml``/``.csv``
+  file) is tried on the classroom map. Every finding comes from what the optimal robot
+  does under it (value iteration, then the greedy walk from the door): whether it reaches
+  the charging station, in how many steps against the shortest route, whether it walks
+  through danger or bumps walls on purpose. A table's numbers alone prove little: a goal
+  of +4 looks small next to danger −10, yet the robot still arrives by the shortest route.
 - Activity 2, grid world: a map file gets a validation report (the map rules, the
-  activity's 5 × 5 with start, goal and danger) and its optimal path drawn.
+  activity's 5 × 5 with start, goal and danger) and the same best-robot findings as
+  Activity 1 under the learner's reward table.
 - Activity 3, Q-table: an array (a ``.npy`` file, or a ``.csv``/``.txt`` of numbers) must
-  be 6 states × 4 actions of zeros, as ``np.zeros((6, 4))`` makes.
+  be 6 states × 4 actions of finite numbers; zeros are the usual start, and any other
+  start is explained (e.g. optimistic initial values).
 
 Files are read as data only: ``.npy`` with ``allow_pickle=False``, text with
-``np.loadtxt``. Nothing a learner hands in is ever executed.
+``np.loadtxt``, tables with ``json``/``tomllib``/``csv``. Nothing handed in is executed.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import csv
+import dataclasses
+import json
+import math
+import tomllib
+from collections import deque
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -23,18 +34,22 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rewardlab.envs.gridworld import GridWorld
-from rewardlab.envs.layout import DANGER, parse_layout
+from rewardlab.envs.layout import DANGER, GOAL, SMALL_GOAL, parse_layout
 from rewardlab.envs.maps import World, load_map
+from rewardlab.envs.mdp import Event, TabularMDP
 from rewardlab.envs.rewards import Rewards
-from rewardlab.errors import ConfigError, LayoutError
+from rewardlab.errors import ConfigError, ConvergenceError, LayoutError
 from rewardlab.planning import Rollout, greedy_rollout, value_iteration
 
 Level = Literal["ok", "advice", "problem"]
 
 Q_TABLE_SHAPE = (6, 4)
 """Activity 3: 6 states × 4 actions (up, right, down, left)."""
+Q_TABLE_ACTIONS = ("up", "right", "down", "left")
 ACTIVITY_SIDE = 5
 """Activity 2 asks for a 5 × 5 grid."""
+TABLE_EVENTS = ("goal", "step", "wall", "danger", "small_goal")
+"""What a reward table may name: chapter 8.5's four situations and the small goal (``g``)."""
 
 
 @dataclass(frozen=True)
@@ -43,6 +58,8 @@ class Finding:
 
     level: Level
     message: str
+    about: str = ""
+    """``"map"`` for Activity 2's checks of the map itself, so they can be shown apart."""
 
 
 @dataclass(frozen=True)
@@ -66,10 +83,537 @@ class ActivityReport:
             "activity": self.activity,
             "title": self.title,
             "passed": self.passed,
-            "findings": [{"level": f.level, "message": f.message} for f in self.findings],
+            "findings": [
+                {"level": f.level, "message": f.message, **({"about": f.about} if f.about else {})}
+                for f in self.findings
+            ],
             "drawing": self.drawing,
             **self.details,
         }
+
+
+# --- Reward tables (activities 1 and 2) ---------------------------------------------------
+
+
+def load_reward_table(path: str | Path) -> dict[str, float]:
+    """Read a learner's reward table: event name → reward, nothing run.
+
+    ``.json``: one object, ``{"goal": 10, "step": -1}``. ``.toml``: ``goal = 10`` lines.
+    ``.csv``: ``event,reward[,reason]`` rows, like the chapter's table (a header row
+    ``event,reward,reason`` and ``#`` comments are skipped). Events left out keep the map's
+    default; the names are :data:`TABLE_EVENTS`.
+
+    Raises:
+        ConfigError: one line naming the file, and the line or event that is wrong.
+    """
+    file = Path(path)
+    reader = _TABLE_READERS.get(file.suffix.lower())
+    if reader is None:
+        raise ConfigError(
+            f"{file}: a reward table is a .json, .toml or .csv file, e.g. "
+            'my-rewards.json holding {"goal": 10, "step": -1}',
+            field="table",
+        )
+    try:
+        text = file.read_text(encoding="utf-8")
+    except OSError as error:
+        raise ConfigError(
+            f"cannot read the reward table {str(file)!r}: {error.strerror or error}", field="table"
+        ) from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{file} is not UTF-8 text", field="table") from None
+    return _table_values(reader(text, file), file)
+
+
+Entry = tuple[str, object, str]
+"""One reward a file names: (event, value, where in the file, e.g. ``"line 3"``)."""
+
+
+class _Pairs(list[tuple[str, Any]]):
+    """A JSON object's (key, value) pairs in order, so repeated keys can be caught."""
+
+
+def _read_json(text: str, file: Path) -> list[Entry]:
+    try:
+        data = json.loads(text, object_pairs_hook=_Pairs)
+    except json.JSONDecodeError as error:
+        raise ConfigError(f"{file} is not valid JSON: {error}", field="table") from None
+    if not isinstance(data, _Pairs):
+        raise ConfigError(
+            f'{file} must hold one JSON object such as {{"goal": 10, "step": -1}}', field="table"
+        )
+    return [(str(name), value, "") for name, value in data]
+
+
+def _read_toml(text: str, file: Path) -> list[Entry]:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(f"{file} is not valid TOML: {error}", field="table") from None
+    return [(name, value, "") for name, value in data.items()]
+
+
+def _read_csv(text: str, file: Path) -> list[Entry]:
+    entries: list[Entry] = []
+    for number, row in enumerate(csv.reader(text.splitlines()), start=1):
+        cells = [cell.strip() for cell in row]
+        if not any(cells) or cells[0].startswith("#"):
+            continue
+        if not entries and cells[0].lower() == "event":
+            continue  # the header row
+        if len(cells) < 2:
+            raise ConfigError(
+                f"{file} line {number}: expected event,reward[,reason], got {','.join(row)!r}",
+                field="table",
+            )
+        try:
+            value: object = float(cells[1])
+        except ValueError:
+            value = cells[1]
+        entries.append((cells[0], value, f"line {number}"))
+    return entries
+
+
+_TABLE_READERS: dict[str, Callable[[str, Path], list[Entry]]] = {
+    ".json": _read_json,
+    ".toml": _read_toml,
+    ".csv": _read_csv,
+}
+
+
+def _table_values(entries: list[Entry], file: Path) -> dict[str, float]:
+    if not entries:
+        raise ConfigError(
+            f"{file} names no rewards; give at least one of {', '.join(TABLE_EVENTS)}",
+            field="table",
+        )
+    values: dict[str, float] = {}
+    for name, value, where in entries:
+        at = f"{file} {where}" if where else str(file)
+        if name not in TABLE_EVENTS:
+            raise ConfigError(
+                f"{at}: unknown event {name!r}; a reward table names {', '.join(TABLE_EVENTS)}",
+                field=name,
+            )
+        if name in values:
+            raise ConfigError(f"{at}: {name!r} is given twice", field=name)
+        values[name] = _reward_number(name, value, at)
+    return values
+
+
+def _reward_number(name: str, value: object, at: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ConfigError(f"{at}: the reward for {name!r} must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise ConfigError(f"{at}: the reward for {name!r} must be a finite number, got {value!r}")
+    return float(value)
+
+
+def reward_table(given: Rewards | Mapping[str, float] | None, defaults: Rewards) -> Rewards:
+    """The learner's values over ``defaults`` (the map's own table), unknown names refused."""
+    if isinstance(given, Rewards):
+        return given
+    values = dict(given or {})
+    for name in values:
+        if name not in TABLE_EVENTS:
+            raise ConfigError(
+                f"unknown event {name!r}; a reward table names {', '.join(TABLE_EVENTS)}",
+                field=name,
+            )
+    return dataclasses.replace(defaults, **values)
+
+
+def events_used(world: World) -> list[str]:
+    """The table's events that can happen on ``world`` (a map without ``X`` never pays danger)."""
+    cells = "".join(world.rows())
+    mdp = world.mdp()
+    bumps = mdp.event is not None and bool(np.any((mdp.event == Event.WALL) & (mdp.prob > 0)))
+    happens = {
+        "goal": GOAL in cells,
+        "step": True,
+        "wall": bumps,
+        "danger": DANGER in cells,
+        "small_goal": SMALL_GOAL in cells,
+    }
+    return [name for name in TABLE_EVENTS if happens[name]]
+
+
+# --- The best robot under a reward table -------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BestRobot:
+    """The optimal robot's walk from the start, and the routes it could have taken."""
+
+    walk: Rollout
+    """The greedy walk, among equally good moves taking the one that arrives soonest."""
+    shortest: int | None
+    """Fewest moves from the start to the goal the walk ends at (else to the nearest goal)."""
+    shortest_safe: int | None
+    """The same, never entering danger; ``None`` when every route crosses danger."""
+    danger_cells: list[int]
+    """The danger cells the walk enters, in order (with restarts, not where it lands)."""
+    gamma: float = 0.9
+    dawdle: Rollout | None = None
+    """The greedy walk taking the first of equally good moves, when it never arrives
+    although ``walk`` does: wandering scores as well as arriving."""
+    arrival_chance: float | None = None
+    """On a slippery map, the chance its best moves reach a goal within the time limit."""
+
+    def to_dict(self) -> dict[str, Any]:
+        walk = self.walk
+        return {
+            "path": walk.states,
+            "steps": walk.steps,
+            "shortest_steps": self.shortest,
+            "shortest_safe_steps": self.shortest_safe,
+            "total_reward": walk.total_reward,
+            "reached_goal": walk.reached_goal,
+            "loop": walk.loop,
+            "wall_bumps": walk.events.count("wall"),
+            "enters_danger": bool(self.danger_cells),
+            "danger_cells": self.danger_cells,
+            "dawdling_scores_as_well": self.dawdle is not None,
+            "arrival_chance": self.arrival_chance,
+            "verdict": walk.verdict(),
+        }
+
+
+def best_robot(world: World, gamma: float) -> BestRobot:
+    """Solve ``world`` exactly (value iteration) and walk its greedy policy from the start.
+
+    Where several moves are equally good, the walk takes the one that reaches the goal in
+    the fewest of those moves, so "it never arrives" means no best behaviour arrives.
+
+    Raises:
+        ConvergenceError: with γ = 1 the values do not settle (e.g. wandering pays).
+    """
+    mdp = world.mdp()
+    plan = value_iteration(world, gamma=gamma)
+    soonest = _soonest_first(mdp, plan.optimal_actions())
+    walk = greedy_rollout(mdp, soonest, exact=True)
+    first_best = greedy_rollout(mdp, plan.q, exact=True)
+    chance = None
+    if walk.stochastic:
+        policy = np.argmax(soonest, axis=1)
+        chance = _arrival_chance(mdp, policy, world.max_steps)
+    target = walk.states[-1] if walk.reached_goal else None
+    return BestRobot(
+        walk,
+        _fewest_moves(mdp, target, avoid_danger=False),
+        _fewest_moves(mdp, target, avoid_danger=True),
+        _danger_entered(world, walk, 0, walk.steps),
+        gamma,
+        first_best if walk.reached_goal and not first_best.reached_goal else None,
+        chance,
+    )
+
+
+def _arrival_chance(mdp: TabularMDP, policy: NDArray[np.int64], steps: int) -> float:
+    """The chance that following ``policy`` from the start reaches a goal within ``steps``."""
+    rows = np.arange(mdp.n_states)
+    prob, there = mdp.prob[rows, policy], mdp.next_state[rows, policy]
+    goal, ends = mdp.goal[rows, policy], mdp.terminated[rows, policy]
+    chance = np.zeros(mdp.n_states)
+    for _ in range(steps):
+        chance = (prob * np.where(goal, 1.0, np.where(ends, 0.0, chance[there]))).sum(axis=1)
+    return float(chance @ mdp.start)
+
+
+def _intended(mdp: TabularMDP) -> tuple[NDArray[Any], ...]:
+    """Each move's outcome when it goes where it is aimed (as the greedy walk takes it)."""
+    if mdp.slipped is not None:
+        k = np.argmax(~mdp.slipped & (mdp.prob > 0), axis=2)
+    else:
+        k = np.argmax(mdp.prob, axis=2)
+    pick = k[:, :, None]
+    event = mdp.event if mdp.event is not None else np.full(mdp.next_state.shape, Event.MOVE)
+    arrays = (mdp.next_state, event, mdp.terminated, mdp.goal)
+    return tuple(np.take_along_axis(array, pick, axis=2)[:, :, 0] for array in arrays)
+
+
+def _soonest_first(mdp: TabularMDP, best: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Scores whose greedy actions are the optimal ones that reach a goal in fewest moves.
+
+    With γ = 1 and free moves, or γ = 0, many moves are equally good and the first of
+    them may go round in circles; ranking them keeps the walk an optimal one that arrives.
+    """
+    next_state, _, terminated, goal = _intended(mdp)
+    moves_left = np.full(mdp.n_states, np.inf)
+    # Backward relaxation along optimal moves only, one more move per sweep.
+    for _ in range(mdp.n_states):
+        via = np.where(terminated, np.inf, moves_left[next_state])
+        arrive = np.where(goal, 1.0, 1.0 + via)
+        updated = np.minimum(moves_left, np.where(best, arrive, np.inf).min(axis=1))
+        if np.array_equal(updated, moves_left):
+            break
+        moves_left = updated
+    never = mdp.n_states + 2.0
+    arrive_in = np.where(goal, 1.0, 1.0 + np.where(terminated, never, moves_left[next_state]))
+    return np.where(best, -np.minimum(arrive_in, never), -2 * never)
+
+
+def _fewest_moves(mdp: TabularMDP, target: int | None, *, avoid_danger: bool) -> int | None:
+    """Breadth-first search from the start to ``target`` (a goal cell; ``None``: any goal)."""
+    next_state, event, terminated, goal = _intended(mdp)
+    start = mdp.start_state
+    distance = {start: 0}
+    goals: dict[int, int] = {}
+    queue = deque([start])
+    while queue:
+        state = queue.popleft()
+        for action in range(mdp.n_actions):
+            if avoid_danger and event[state, action] == Event.DANGER:
+                continue
+            there = int(next_state[state, action])
+            if goal[state, action]:
+                goals.setdefault(there, distance[state] + 1)
+            elif not terminated[state, action] and there not in distance:
+                distance[there] = distance[state] + 1
+                queue.append(there)
+    if target is not None:
+        return goals.get(target)
+    return min(goals.values(), default=None)
+
+
+def _entered_cell(world: World, state: int, action: int) -> int:
+    # The cell the move aims at: a restart sends the robot elsewhere, but this is where it stepped.
+    n_cols = world.shape[1]
+    row, col = divmod(state, n_cols)
+    d_row, d_col = world.deltas[action]
+    return (row + d_row) * n_cols + (col + d_col)
+
+
+def _bumped(world: World, state: int, action: int) -> str:
+    n_rows, n_cols = world.shape
+    row, col = divmod(state, n_cols)
+    d_row, d_col = world.deltas[action]
+    inside = 0 <= row + d_row < n_rows and 0 <= col + d_col < n_cols
+    return "a wall" if inside else "the edge of the map"
+
+
+def _where(world: World, state: int) -> str:
+    n_rows, n_cols = world.shape
+    if n_rows == 1:
+        return f"position {state}"
+    row, col = divmod(state, n_cols)
+    return f"row {row + 1}, column {col + 1}"
+
+
+def _cells(world: World, states: list[int]) -> str:
+    named = [_where(world, s) for s in states[:3]]
+    more = f" and {len(states) - 3} more" if len(states) > 3 else ""
+    return "; ".join(named) + more
+
+
+def best_robot_findings(world: World, robot: BestRobot) -> list[Finding]:
+    """What the optimal robot does, each finding read off its walk and the map's routes."""
+    if robot.arrival_chance is not None:
+        # Slips decide where it goes: the walk shows intentions, so judge how often it arrives.
+        return _slippery(world, robot)
+    found = [_arrives(world, robot) if robot.walk.reached_goal else _never_arrives(world, robot)]
+    found.extend(_dawdling(world, robot))
+    found.extend(_danger_findings(world, robot))
+    found.extend(_goal_choice(world, robot))
+    return found
+
+
+def _arrives(world: World, robot: BestRobot) -> Finding:
+    walk, shortest, safe = robot.walk, robot.shortest, robot.shortest_safe
+    steps = walk.steps
+    total = f"total reward {walk.total_reward:+g}"
+    slips = " if no move slips" if walk.stochastic else ""
+    reaches = f"it reaches {_goal_name(world, walk.states[-1])} in {steps} steps{slips}"
+    if steps == shortest:
+        return Finding("ok", f"{reaches}, the shortest route ({total})")
+    if steps == safe and not robot.danger_cells:
+        return Finding(
+            "ok",
+            f"{reaches} ({total}): {steps - (shortest or 0)} more than the shortest route "
+            f"({shortest}), to keep off danger",
+        )
+    return Finding(
+        "advice",
+        f"{reaches} though the shortest route takes {shortest} ({total}): under your table "
+        "the long way scores at least as well as the short one",
+    )
+
+
+def _never_arrives(world: World, robot: BestRobot) -> Finding:
+    walk = robot.walk
+    away = f"the goal {robot.shortest} moves away" if robot.shortest else "the goal"
+    # The walk prefers arriving among equally good moves, so not arriving is strictly better.
+    if walk.terminated:
+        what = (
+            f"it ends the episode in danger at {_where(world, walk.states[-1])} after "
+            f"{walk.steps} steps, on purpose"
+        )
+    elif walk.loop:
+        first = _loop_start(walk)
+        what = f"{_loop_kind(world, walk, first)}, {sum(walk.rewards[first:]):+g} each time"
+    else:
+        return Finding(
+            "problem",
+            f"it never arrives: it is still walking after {walk.steps} steps, the time limit",
+        )
+    return Finding(
+        "problem",
+        f"it never arrives: {what}; under your table that is worth more to it than reaching {away}",
+    )
+
+
+def _loop_start(walk: Rollout) -> int:
+    """Where the repeated stretch begins: a deterministic walk back at a cell goes round forever."""
+    return walk.states.index(walk.states[-1]) if walk.loop else walk.steps
+
+
+def _loop_kind(world: World, walk: Rollout, first: int) -> str:
+    events, states, actions = walk.events[first:], walk.states[first:-1], walk.actions[first:]
+    if "wall" in events:
+        i = events.index("wall")
+        return (
+            f"it bumps into {_bumped(world, states[i], actions[i])} ({world.arrows[actions[i]]}) "
+            f"at {_where(world, states[i])} over and over, on purpose"
+        )
+    if "danger" in events:
+        i = events.index("danger")
+        cell = _entered_cell(world, states[i], actions[i])
+        return f"it steps into danger at {_where(world, cell)} over and over, on purpose"
+    if len(states) == 2:
+        a, b = (_where(world, s) for s in states)
+        return f"it goes back and forth between {a} and {b} forever"
+    return f"it goes round in circles through {len(states)} cells forever"
+
+
+def _dawdling(world: World, robot: BestRobot) -> list[Finding]:
+    """Advice when wandering scores exactly as well as arriving: nothing makes it hurry."""
+    if robot.dawdle is None:
+        return []
+    kind = _loop_kind(world, robot.dawdle, _loop_start(robot.dawdle))
+    if robot.gamma == 0:
+        remedy = "with γ = 0 it looks only one move ahead; a larger γ lets it see the goal coming"
+    elif robot.gamma == 1:
+        remedy = "with γ = 1 arriving later is worth as much as now: a cost per move makes it hurry"
+    else:
+        remedy = "a larger goal makes arriving worth more than wandering"
+    return [
+        Finding(
+            "advice",
+            "but wandering scores just as well as arriving: taking the first of its equally "
+            f"good moves, {kind}, so a robot that learns these values may never arrive; "
+            f"{remedy}",
+        )
+    ]
+
+
+def _slippery(world: World, robot: BestRobot) -> list[Finding]:
+    chance, limit = robot.arrival_chance or 0.0, world.max_steps
+    if chance == 0:
+        return [
+            Finding(
+                "problem",
+                f"it never arrives: its best moves never reach the goal within {limit} steps",
+            )
+        ]
+    return [
+        Finding(
+            "ok",
+            f"its moves may slip, so the path drawn is only what it aims for: its best moves "
+            f"reach the goal {chance:.0%} of the time within {limit} steps",
+        )
+    ]
+
+
+def _danger_findings(world: World, robot: BestRobot) -> list[Finding]:
+    walk, cells = robot.walk, robot.danger_cells
+    if not cells:
+        has_danger = DANGER in "".join(world.rows())
+        return [Finding("ok", "it never steps on danger")] if has_danger else []
+    if not walk.reached_goal:
+        return _danger_on_the_way(world, walk)
+    where = _cells(world, cells)
+    safe = robot.shortest_safe
+    if safe is None:
+        return [Finding("ok", f"it crosses danger at {where} because every route to the goal does")]
+    if safe > walk.steps:
+        return [
+            Finding(
+                "advice",
+                f"it walks through danger at {where} to save {safe - walk.steps} steps over the "
+                f"safe route ({safe} steps): make danger more negative if it must keep off it",
+            )
+        ]
+    return [
+        Finding(
+            "advice",
+            f"it walks through danger at {where} though a safe route is as short ({safe} steps): "
+            "under your table entering danger costs it no more than a normal move",
+        )
+    ]
+
+
+def _danger_on_the_way(world: World, walk: Rollout) -> list[Finding]:
+    # Danger inside the loop is the arrival finding already; name only what comes before it.
+    first = _loop_start(walk)
+    looped = set(_danger_entered(world, walk, first, walk.steps))
+    passed = [cell for cell in _danger_entered(world, walk, 0, first) if cell not in looped]
+    if not passed:
+        return []
+    return [Finding("advice", f"on its way it walks through danger at {_cells(world, passed)}")]
+
+
+def _danger_entered(world: World, walk: Rollout, begin: int, end: int) -> list[int]:
+    """The danger cells moves ``begin`` to ``end`` of the walk step into, each once, in order."""
+    cells = [
+        _entered_cell(world, walk.states[i], walk.actions[i])
+        for i in range(begin, end)
+        if walk.events[i] == "danger"
+    ]
+    return list(dict.fromkeys(cells))
+
+
+def _goal_name(world: World, state: int) -> str:
+    return "the small goal" if world.cell(state) == SMALL_GOAL else "the goal"
+
+
+def _goal_choice(world: World, robot: BestRobot) -> list[Finding]:
+    walk = robot.walk
+    if not walk.reached_goal or SMALL_GOAL not in "".join(world.rows()):
+        return []
+    if world.cell(walk.states[-1]) == SMALL_GOAL:
+        return [Finding("advice", "it settles for the small goal (g) rather than the goal (G)")]
+    return [Finding("ok", "it goes for the goal (G) rather than the small goal (g)")]
+
+
+def _unused_events(world: World, where: str, given: Mapping[str, float]) -> list[Finding]:
+    used = events_used(world)
+    missing = {"danger": "danger cells (X)", "small_goal": "small goal (g)", "wall": "walls"}
+    return [
+        Finding("advice", f"{name} plays no part here: {where} has no {missing[name]}")
+        for name in given
+        if name not in used and name in missing
+    ]
+
+
+def _tried_on(
+    world: World, where: str, given: Mapping[str, float], gamma: float
+) -> tuple[list[Finding], str, dict[str, Any]]:
+    """Activities 1 and 2 alike: the table, then what the best robot does with it on ``world``."""
+    used = events_used(world)
+    details: dict[str, Any] = {
+        "rewards": world.rewards.as_dict(),
+        "events": used,
+        "given": sorted(given),
+        "defaults_used": [name for name in used if name not in given],
+        "gamma": gamma,
+    }
+    found = _unused_events(world, where, given)
+    try:
+        robot = best_robot(world, gamma)
+    except ConvergenceError as error:
+        return [*found, Finding("problem", f"there is no best robot to show: {error}")], "", details
+    found.extend(best_robot_findings(world, robot))
+    return found, _path_drawing(world, robot.walk), {**details, **robot.to_dict()}
 
 
 def _path_drawing(world: World, rollout: Rollout) -> str:
@@ -80,177 +624,79 @@ def _path_drawing(world: World, rollout: Rollout) -> str:
     return world.draw(policy=along)
 
 
-def _optimal_walk(world: World, gamma: float) -> tuple[Rollout, dict[str, Any]]:
-    plan = value_iteration(world, gamma=gamma)
-    rollout = greedy_rollout(world.mdp(), plan.q)
-    details = {
-        "path": rollout.states,
-        "steps": rollout.steps,
-        "total_reward": rollout.total_reward,
-        "reached_goal": rollout.reached_goal,
-        "enters_danger": "danger" in rollout.events,
-        "verdict": rollout.verdict(),
-    }
-    return rollout, details
-
-
-def _walk_findings(rollout: Rollout, where: str) -> list[Finding]:
-    if not rollout.reached_goal:
-        # Rollout.verdict() advises training longer, which is no help for an exact plan.
-        how = "goes round in circles" if rollout.loop else "stops"
-        return [
-            Finding(
-                "problem",
-                f"the best robot on {where} {how} after {rollout.steps} steps and never "
-                "reaches the goal: these rewards pay more for not finishing than for finishing",
-            )
-        ]
-    found = [
-        Finding(
-            "ok",
-            f"the best robot on {where} reaches the goal in {rollout.steps} steps "
-            f"(total reward {rollout.total_reward:+g})",
-        )
-    ]
-    if "danger" in rollout.events:
-        found.append(
-            Finding(
-                "advice",
-                "the best route crosses danger: the danger penalty is too mild to be worth "
-                "a detour; make it more negative if the robot must avoid it",
-            )
-        )
-    return found
+def _given(rewards: Rewards | Mapping[str, float] | None, world: World) -> dict[str, float]:
+    """The values the learner chose: all the map uses for a whole table, else those named."""
+    if isinstance(rewards, Rewards):
+        return {name: rewards.as_dict()[name] for name in events_used(world)}
+    return dict(rewards or {})
 
 
 def check_reward_table(
-    rewards: Rewards | Mapping[str, float], *, map_name: str = "classroom", gamma: float = 0.9
+    rewards: Rewards | Mapping[str, float] | None = None,
+    *,
+    map_name: str = "classroom",
+    gamma: float = 0.9,
 ) -> ActivityReport:
-    """Activity 1: is this reward table one a robot can learn the right thing from?
+    """Activity 1: what does the best robot on ``map_name`` do under this reward table?
 
-    Checks the signs (goal positive, every other outcome negative) and the order
-    (danger ≤ wall < normal move < 0 < goal), then solves ``map_name`` exactly under the
-    table to show what the best possible robot would do with it.
+    ``rewards`` is a full table, or the values the learner gave (event → reward, the
+    rest from the map's own table). Every finding is read off the exact optimal walk from
+    the start: arrives or not (loops, bumps walls, ends in danger), how many steps against
+    the shortest route, and whether it walks through danger.
     """
-    table = rewards if isinstance(rewards, Rewards) else Rewards.from_dict(dict(rewards))
-    goal, step, wall, danger = table.goal, table.step, table.wall, table.danger
-    found: list[Finding] = []
-    if goal > 0:
-        found.append(
-            Finding("ok", f"reaching the goal pays {goal:+g}: the desired outcome is rewarded")
-        )
-    else:
-        found.append(
-            Finding("problem", f"reaching the goal pays {goal:+g}; it must be positive (e.g. +10)")
-        )
-    if step > 0:
-        found.append(
-            Finding(
-                "problem",
-                f"a normal move pays {step:+g}: the robot earns more by wandering forever than "
-                "by finishing; make it a small cost such as -1",
-            )
-        )
-    elif step == 0:
-        found.append(
-            Finding(
-                "advice",
-                "a normal move costs nothing, so only discounting pushes the robot to hurry; "
-                "a small cost such as -1 favours the shortest path",
-            )
-        )
-    else:
-        found.append(Finding("ok", f"a normal move costs {step:+g}: shorter paths score better"))
-    if wall >= 0:
-        found.append(
-            Finding(
-                "problem", f"hitting a wall pays {wall:+g}; invalid moves need a penalty (e.g. -5)"
-            )
-        )
-    elif wall >= step:
-        found.append(
-            Finding(
-                "advice",
-                f"hitting a wall ({wall:+g}) costs no more than a normal move ({step:+g}), so "
-                "bumping is as good as moving; make the wall penalty larger",
-            )
-        )
-    else:
-        found.append(Finding("ok", f"hitting a wall ({wall:+g}) is worse than a normal move"))
-    if danger >= 0:
-        found.append(
-            Finding(
-                "problem", f"entering danger pays {danger:+g}; it needs a large penalty (e.g. -10)"
-            )
-        )
-    elif danger > wall:
-        found.append(
-            Finding(
-                "advice",
-                f"danger ({danger:+g}) is milder than a wall ({wall:+g}); unsafe moves usually "
-                "deserve the largest penalty",
-            )
-        )
-    else:
-        found.append(Finding("ok", f"danger ({danger:+g}) is the strongest penalty"))
-    if goal > 0 and abs(danger) > 0 and goal < abs(danger) / 2:
-        found.append(
-            Finding(
-                "advice",
-                f"the goal ({goal:+g}) is small next to the danger penalty ({danger:+g}); "
-                "a robot far from the goal may learn that staying safe matters more than arriving",
-            )
-        )
-    world = load_map(map_name, rewards=table)
-    rollout, details = _optimal_walk(world, gamma)
-    found.extend(_walk_findings(rollout, f"the {world.name} map"))
-    return ActivityReport(
-        1,
-        "Reward table",
-        found,
-        _path_drawing(world, rollout),
-        {"rewards": table.as_dict(), "map": world.name, **details},
+    defaults = load_map(map_name).rewards
+    world = load_map(map_name, rewards=reward_table(rewards, defaults))
+    found, drawing, details = _tried_on(
+        world, f"the {world.name} map", _given(rewards, world), gamma
     )
+    return ActivityReport(1, "Reward table", found, drawing, {"map": world.name, **details})
 
 
 def check_grid(
-    source: str | Path, *, rewards: Rewards | None = None, gamma: float = 0.9
+    source: str | Path,
+    *,
+    rewards: Rewards | Mapping[str, float] | None = None,
+    gamma: float = 0.9,
 ) -> ActivityReport:
-    """Activity 2: validate a grid design (a map file, or map text) and draw its best path.
+    """Activity 2: validate a grid design (a map file, or map text) and try a reward table on it.
 
     A map that breaks the rules is reported as a problem (with the parser's message),
-    never raised: the report is the answer.
+    never raised: the report is the answer. The reward table (``rewards``, else the
+    chapter's) gets the same findings as in Activity 1.
     """
     text = _read_text(source)
     try:
         layout = parse_layout(text)
     except LayoutError as error:
-        return ActivityReport(2, "Grid world", [Finding("problem", str(error))])
-    found = [Finding("ok", "the map follows the rules: rectangular, one start, a reachable goal")]
+        return ActivityReport(2, "Grid world", [Finding("problem", str(error), "map")])
+    found = [
+        Finding("ok", "the map follows the rules: rectangular, one start, a reachable goal", "map")
+    ]
     if (layout.n_rows, layout.n_cols) != (ACTIVITY_SIDE, ACTIVITY_SIDE):
         found.append(
             Finding(
                 "advice",
                 f"the map is {layout.n_rows} × {layout.n_cols}; the activity asks for "
                 f"{ACTIVITY_SIDE} × {ACTIVITY_SIDE}",
+                "map",
             )
         )
     dangers = sum(1 for _, _, char in layout.cells() if char == DANGER)
     if dangers == 0:
         found.append(
-            Finding("advice", "there is no danger cell; the activity asks for some (mark them 'X')")
+            Finding(
+                "advice",
+                "there is no danger cell; the activity asks for some (mark them 'X')",
+                "map",
+            )
         )
     else:
-        found.append(Finding("ok", f"{dangers} danger cell{'s' if dangers > 1 else ''}"))
-    world = GridWorld(layout=layout, rewards=rewards or Rewards(), name="your grid")
-    rollout, details = _optimal_walk(world, gamma)
-    found.extend(_walk_findings(rollout, "your grid"))
+        found.append(Finding("ok", f"{dangers} danger cell{'s' if dangers > 1 else ''}", "map"))
+    table = reward_table(rewards, Rewards())
+    world = GridWorld(layout=layout, rewards=table, name="your grid")
+    tried, drawing, details = _tried_on(world, "your grid", _given(rewards, world), gamma)
     return ActivityReport(
-        2,
-        "Grid world",
-        found,
-        _path_drawing(world, rollout),
-        {"map": layout.to_text(), "rewards": world.rewards.as_dict(), **details},
+        2, "Grid world", found + tried, drawing, {"map": layout.to_text(), **details}
     )
 
 
@@ -264,6 +710,9 @@ def _read_text(source: str | Path) -> str:
                 f"cannot read the grid file {str(path)!r}: {error}", field="file"
             ) from None
     return source
+
+
+# --- Q-tables (activity 3) ----------------------------------------------------------------
 
 
 def load_table(path: str | Path) -> NDArray[Any]:
@@ -294,50 +743,87 @@ def load_table(path: str | Path) -> NDArray[Any]:
 
 
 def check_q_table(table: NDArray[Any]) -> ActivityReport:
-    """Activity 3: a Q-table with 6 states and 4 actions, all zeros (``np.zeros((6, 4))``)."""
+    """Activity 3: a Q-table with 6 states and 4 actions of finite numbers.
+
+    Zeros (``np.zeros((6, 4))``) are the chapter's start; any other finite start is
+    accepted and said what it does to the robot's first choices.
+    """
     array = np.asarray(table)
-    found: list[Finding] = []
-    if array.shape == Q_TABLE_SHAPE:
-        found.append(Finding("ok", "shape (6, 4): one row per state, one column per action"))
-    elif array.shape == Q_TABLE_SHAPE[::-1]:
-        found.append(
-            Finding(
-                "problem",
-                "shape (4, 6) is the wrong way round: rows are states and columns actions, "
-                "so write np.zeros((6, 4))",
-            )
-        )
-    else:
-        found.append(
-            Finding(
-                "problem",
-                f"shape {array.shape}; a table for 6 states and 4 actions has shape (6, 4): "
-                "np.zeros((6, 4))",
-            )
-        )
+    found = [_shape_finding(array.shape)]
     if not np.issubdtype(array.dtype, np.number) or np.issubdtype(array.dtype, np.complexfloating):
         found.append(Finding("problem", f"the values are {array.dtype}, not real numbers"))
     else:
-        if np.issubdtype(array.dtype, np.floating):
-            found.append(Finding("ok", f"the values are floating point ({array.dtype})"))
-        else:
-            found.append(
-                Finding(
-                    "advice",
-                    f"the values are {array.dtype}: an integer table would cut an update like "
-                    "1.45 down to 1; np.zeros gives floats",
-                )
-            )
-        nonzero = int(np.count_nonzero(array))
-        if nonzero == 0:
-            found.append(Finding("ok", "every value starts at zero: the robot knows nothing yet"))
-        else:
-            found.append(
-                Finding(
-                    "problem",
-                    f"{nonzero} value{'s are' if nonzero > 1 else ' is'} not zero; an untrained "
-                    "Q-table starts at zero",
-                )
-            )
+        found.append(_dtype_finding(array.dtype))
+        found.append(_start_values(array))
     details = {"shape": list(array.shape), "dtype": str(array.dtype)}
     return ActivityReport(3, "Q-table", found, details=details)
+
+
+def _shape_finding(shape: tuple[int, ...]) -> Finding:
+    if shape == Q_TABLE_SHAPE:
+        return Finding("ok", "shape (6, 4): one row per state, one column per action")
+    if shape == Q_TABLE_SHAPE[::-1]:
+        return Finding(
+            "problem",
+            "shape (4, 6) is the wrong way round: rows are states and columns actions, "
+            "so write np.zeros((6, 4))",
+        )
+    return Finding(
+        "problem",
+        f"shape {shape}; a table for 6 states and 4 actions has shape (6, 4): np.zeros((6, 4))",
+    )
+
+
+def _dtype_finding(dtype: np.dtype[Any]) -> Finding:
+    if np.issubdtype(dtype, np.floating):
+        return Finding("ok", f"the values are floating point ({dtype})")
+    return Finding(
+        "advice",
+        f"the values are {dtype}: an integer table would cut an update like 1.45 down to 1; "
+        "np.zeros gives floats",
+    )
+
+
+def _start_values(array: NDArray[Any]) -> Finding:
+    """What the starting values mean: the chapter starts at zero, but any finite start learns."""
+    values = array.astype(np.float64)
+    bad = int(np.count_nonzero(~np.isfinite(values)))
+    if bad:
+        return Finding(
+            "problem",
+            f"{bad} value{'s are' if bad > 1 else ' is'} not finite (nan or inf); a Q-table "
+            "holds real numbers, e.g. np.zeros((6, 4))",
+        )
+    low, high = float(values.min()), float(values.max())
+    if low == high == 0.0:
+        return Finding("ok", "every value starts at zero: the robot knows nothing yet")
+    if low == high:
+        return Finding("ok", _uniform_start(low))
+    return Finding("ok", _uneven_start(values, low, high))
+
+
+def _uniform_start(value: float) -> str:
+    if value > 0:
+        # Sutton & Barto §2.6: a start above what actions earn makes each tried action disappoint.
+        return (
+            f"every value starts at {value:+g}: if that is more than any action really earns, "
+            "these are optimistic initial values; every action the robot tries disappoints it, "
+            "so it tries the others too, which encourages exploration early on (Sutton & Barto "
+            f"§2.6). Python's train(..., q_init={value:g}) starts the same way"
+        )
+    return (
+        f"every value starts at {value:+g}: if that is less than the actions really earn, "
+        "the first action that pays more looks better than all untried ones, so a greedy robot "
+        f"keeps repeating it and explores less. Python's train(..., q_init={value:g}) starts "
+        "the same way"
+    )
+
+
+def _uneven_start(values: NDArray[np.float64], low: float, high: float) -> str:
+    first = Q_TABLE_ACTIONS[int(np.argmax(values[0]))] if values.shape == Q_TABLE_SHAPE else ""
+    example = f" (in state 0: {first})" if first else ""
+    return (
+        f"the values start unequal, from {low:+g} to {high:+g}: the robot starts with "
+        f"preferences, and until it learns, a greedy robot picks each row's largest value"
+        f"{example}; learning moves every value toward what the action really earns"
+    )
