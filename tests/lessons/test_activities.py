@@ -128,8 +128,12 @@ def test_whether_the_best_route_crosses_danger_depends_on_gamma() -> None:
     assert _messages(short_sighted) == [
         "it reaches the goal in 4 steps, the shortest route (total reward -2)",
         "it walks through danger at row 3, column 1 to save 8 steps over the safe route "
-        "(12 steps): make danger more negative if it must keep off it",
+        "(12 steps); with danger -11 or lower it would take the safe route",
     ]
+    # The threshold is measured: at −11 the best robot goes round, at −10 (above) it does not.
+    assert short_sighted.details["danger_for_a_safe_route"] == -11.0
+    round_it = check_reward_table({"danger": -11}, map_name="detour", gamma=0.9)
+    assert round_it.details["steps"] == 12 and not round_it.details["enters_danger"]
     patient = check_reward_table(Rewards(), map_name="detour", gamma=0.99)
     assert patient.details["steps"] == 12 and not patient.details["enters_danger"]
     assert _messages(patient) == [
@@ -143,7 +147,7 @@ def test_the_small_goal_is_a_named_event() -> None:
     settles = check_reward_table({"small_goal": 9}, map_name="two-goals")
     assert _messages(settles) == [
         "it reaches the small goal in 2 steps, the shortest route (total reward +8)",
-        "it settles for the small goal (g) rather than the goal (G)",
+        "it stops at the small goal (g) and never reaches the goal (G)",
     ]
     unused = check_reward_table({"small_goal": 9})
     assert _messages(unused, "advice") == [

@@ -203,9 +203,13 @@ def _table_values(entries: list[Entry], file: Path) -> dict[str, float]:
 
 def _reward_number(name: str, value: object, at: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ConfigError(f"{at}: the reward for {name!r} must be a number, got {value!r}")
+        raise ConfigError(
+            f"{at}: the reward for {name!r} must be a number, got {value!r}", field=name
+        )
     if not math.isfinite(value):
-        raise ConfigError(f"{at}: the reward for {name!r} must be a finite number, got {value!r}")
+        raise ConfigError(
+            f"{at}: the reward for {name!r} must be a finite number, got {value!r}", field=name
+        )
     return float(value)
 
 
@@ -259,6 +263,9 @@ class BestRobot:
     although ``walk`` does: wandering scores as well as arriving."""
     arrival_chance: float | None = None
     """On a slippery map, the chance its best moves reach a goal within the time limit."""
+    safe_danger: float | None = None
+    """When it walks through danger though a safe route exists: the largest whole-number
+    danger reward at which it takes a safe route instead."""
 
     def to_dict(self) -> dict[str, Any]:
         walk = self.walk
@@ -275,6 +282,7 @@ class BestRobot:
             "danger_cells": self.danger_cells,
             "dawdling_scores_as_well": self.dawdle is not None,
             "arrival_chance": self.arrival_chance,
+            "danger_for_a_safe_route": self.safe_danger,
             "verdict": walk.verdict(),
         }
 
@@ -298,15 +306,57 @@ def best_robot(world: World, gamma: float) -> BestRobot:
         policy = np.argmax(soonest, axis=1)
         chance = _arrival_chance(mdp, policy, world.max_steps)
     target = walk.states[-1] if walk.reached_goal else None
+    safe = _fewest_moves(mdp, target, avoid_danger=True)
+    crosses = walk.reached_goal and "danger" in walk.events and not walk.stochastic
     return BestRobot(
         walk,
         _fewest_moves(mdp, target, avoid_danger=False),
-        _fewest_moves(mdp, target, avoid_danger=True),
+        safe,
         _danger_entered(world, walk, 0, walk.steps),
         gamma,
         first_best if walk.reached_goal and not first_best.reached_goal else None,
         chance,
+        danger_for_a_safe_route(world, gamma) if crosses and safe is not None else None,
     )
+
+
+def _soonest_walk(world: World, gamma: float) -> Rollout:
+    """The best robot's walk alone (see :func:`best_robot`)."""
+    mdp = world.mdp()
+    best = value_iteration(world, gamma=gamma).optimal_actions()
+    return greedy_rollout(mdp, _soonest_first(mdp, best), exact=True)
+
+
+def danger_for_a_safe_route(world: World, gamma: float) -> float | None:
+    """The largest whole-number danger reward at which the best robot keeps off danger.
+
+    Measured, not guessed: the danger reward is made more negative until the best walk
+    takes a safe route, then bisected back (a lower danger reward only makes danger
+    worse, so the walk switches once). ``None`` if no danger reward down to about −10¹²
+    makes it keep off.
+    """
+
+    def keeps_off(danger: float) -> bool:
+        changed = world.replace(rewards=dataclasses.replace(world.rewards, danger=danger))
+        walk = _soonest_walk(changed, gamma)
+        return walk.reached_goal and "danger" not in walk.events
+
+    crosses = world.rewards.danger
+    gap = max(1.0, abs(crosses))
+    for _ in range(40):
+        if keeps_off(crosses - gap):
+            break
+        crosses, gap = crosses - gap, gap * 2
+    else:
+        return None
+    keeps = crosses - gap
+    while crosses - keeps > 0.5:
+        middle = (crosses + keeps) / 2
+        crosses, keeps = (crosses, middle) if keeps_off(middle) else (middle, keeps)
+    whole = float(math.floor(crosses))
+    # Within half a unit of the switch: the whole number below `crosses` is safe unless it
+    # lies in the gap, and then the one below it is safe.
+    return whole if keeps_off(whole) else whole - 1
 
 
 def _arrival_chance(mdp: TabularMDP, policy: NDArray[np.int64], steps: int) -> float:
@@ -535,19 +585,19 @@ def _danger_findings(world: World, robot: BestRobot) -> list[Finding]:
     safe = robot.shortest_safe
     if safe is None:
         return [Finding("ok", f"it crosses danger at {where} because every route to the goal does")]
-    if safe > walk.steps:
+    if robot.safe_danger is not None:
+        saves = f"to save {safe - walk.steps} steps over" if safe > walk.steps else "rather than"
         return [
             Finding(
                 "advice",
-                f"it walks through danger at {where} to save {safe - walk.steps} steps over the "
-                f"safe route ({safe} steps): make danger more negative if it must keep off it",
+                f"it walks through danger at {where} {saves} the safe route ({safe} steps); "
+                f"with danger {robot.safe_danger:+g} or lower it would take the safe route",
             )
         ]
     return [
         Finding(
             "advice",
-            f"it walks through danger at {where} though a safe route is as short ({safe} steps): "
-            "under your table entering danger costs it no more than a normal move",
+            f"it walks through danger at {where} though there is a safe route ({safe} steps)",
         )
     ]
 
@@ -581,7 +631,7 @@ def _goal_choice(world: World, robot: BestRobot) -> list[Finding]:
     if not walk.reached_goal or SMALL_GOAL not in "".join(world.rows()):
         return []
     if world.cell(walk.states[-1]) == SMALL_GOAL:
-        return [Finding("advice", "it settles for the small goal (g) rather than the goal (G)")]
+        return [Finding("advice", "it stops at the small goal (g) and never reaches the goal (G)")]
     return [Finding("ok", "it goes for the goal (G) rather than the small goal (g)")]
 
 
