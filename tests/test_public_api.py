@@ -139,7 +139,7 @@ def test_every_public_name_resolves_lazily_in_a_fresh_process() -> None:
     )
     lines = run_python(probe)
     assert lines[0] == "[]"
-    assert lines[1] == "GridWorld rewardlab.agents.train"
+    assert lines[1] == "GridWorld rewardlab.agents.training"
     assert lines[2] in {str(int(a)) for a in rewardlab.Action}
     assert lines[3] == "True"
 
@@ -153,3 +153,14 @@ def test_dir_lists_every_public_name_before_any_is_loaded() -> None:
 def test_an_unknown_name_is_an_attribute_error() -> None:
     with pytest.raises(AttributeError, match="has no attribute 'no_such_name'"):
         _ = rewardlab.no_such_name  # type: ignore[attr-defined]
+
+
+def test_train_is_the_function_whatever_was_imported_first() -> None:
+    # The learners load lazily; a submodule named like the function would shadow it as
+    # soon as anything imported the submodule first (the web router then called a module).
+    probe = (
+        "import rewardlab.agents.training, rewardlab.agents.runner, rewardlab\n"
+        "from rewardlab.agents import train\n"
+        "print(callable(rewardlab.train), callable(train), train is rewardlab.train)"
+    )
+    assert run_python(probe) == ["True True True"]

@@ -13,7 +13,7 @@ if TYPE_CHECKING:
     from rewardlab.agents.config import SCHEDULES, TDConfig
     from rewardlab.agents.learners import ALGORITHMS, LEARNERS, Learner, algorithm_name, learner
     from rewardlab.agents.result import Evaluation, TrainResult
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
 
 _HOMES = {
     "ALGORITHMS": "rewardlab.agents.learners",
@@ -25,7 +25,7 @@ _HOMES = {
     "TDConfig": "rewardlab.agents.config",
     "Evaluation": "rewardlab.agents.result",
     "TrainResult": "rewardlab.agents.result",
-    "train": "rewardlab.agents.train",
+    "train": "rewardlab.agents.training",
 }
 
 

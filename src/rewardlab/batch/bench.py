@@ -138,7 +138,7 @@ def _environments(work: Workload) -> list[tuple[str, Any]]:
 
 
 def _learning_row(name: str, env: Any, work: Workload) -> dict[str, Any]:
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
     from rewardlab.envs.convert import as_mdp
 
     scale = work.maze_episodes_scale if name.startswith("maze") else 1.0

@@ -177,7 +177,7 @@ def train_many(
         ConfigError: no seeds, a bad seed list or worker count, or a bad hyper-parameter
             (checked once, before any worker starts).
     """
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
 
     seed_list = parse_seed_range(seeds) if isinstance(seeds, str) else [int(s) for s in seeds]
     if not seed_list:
@@ -271,7 +271,7 @@ def _set_job(
 
 
 def _train_chunk(seeds: list[int]) -> list[TrainResult]:
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
 
     results = []
     curves = _job["curves"]

@@ -166,7 +166,7 @@ def _label(row: Mapping[str, Any]) -> str:
 
 
 def _run(env: Any, task: Task, fixed: Any) -> tuple[dict[str, Any], Any]:
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
 
     settings: dict[str, Any] = {**fixed, **dict(task.params)}
     result = train(env, algo=task.algo, seed=task.seed, **settings)

@@ -20,7 +20,7 @@ def path(
     as_json: JsonFlag = False,
 ) -> None:
     """Learn MAP with Q-learning; print the route step by step; compare with chance and optimum."""
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
     from rewardlab.envs.maps import load_map
     from rewardlab.planning import greedy_rollout, value_iteration
 

@@ -48,7 +48,7 @@ def plot(
         raise ConfigError(f"--format must be png or svg, got {image_format!r}", field="format")
     check_folder(out, "--out", "the figures")
     from rewardlab import plots
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
     from rewardlab.envs.maps import load_map
 
     world = load_map(map_name)

@@ -56,7 +56,7 @@ def run_arm(
     label: str, env: Any, seeds: Sequence[int], measure: Measure, **train_settings: Any
 ) -> Arm:
     """Train on ``env`` once per seed with ``rewardlab.train`` and measure every run."""
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
 
     returns: list[NDArray[np.float64]] = []
     per_seed: dict[str, list[float]] = {}

@@ -110,7 +110,7 @@ def _cliff_walk(seeds: list[int], episodes: int) -> CliffResult:
     settings = {"episodes": episodes, **SETTINGS}
     arms = [run_arm(label, world, seeds, _measure, algo=algo, **settings) for label, algo in _ARMS]
     q_learning, sarsa = arms
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
 
     paths = {}
     for label, algo in _ARMS:

@@ -92,7 +92,7 @@ class BiasResult(ExperimentResult):
 
 
 def _run(seeds: list[int], episodes: int) -> BiasResult:
-    from rewardlab.agents.train import train
+    from rewardlab.agents.training import train
 
     mdp = bias_mdp()
     arms = []

@@ -1,4 +1,7 @@
-"""``rewardlab.train``: one entry point for every learner and every kind of environment."""
+"""``rewardlab.train``: one entry point for every learner and every kind of environment.
+
+(The module is ``training`` so that ``rewardlab.agents.train`` is always the function.)
+"""
 
 from __future__ import annotations
 
