@@ -22,29 +22,35 @@ from rewardlab.cli import plot as _plot
 from rewardlab.cli import quiz as _quiz
 from rewardlab.cli import sweep as _sweep
 from rewardlab.cli import train as _train
+from rewardlab.cli._help import LabCommand, LabGroup
 from rewardlab.errors import RewardLabError
 
 app = typer.Typer(
+    cls=LabGroup,
     name="rewardlab",
     help="A hands-on reinforcement-learning lab: rewards, penalties, Q-learning and a robot.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-app.command()(_maps.maps)
-app.command()(_maps.show)
-app.command()(_maps.solve)
-app.command()(_examples.examples)
-app.command()(_train.train)
-app.command()(_lab.lab)
-app.command()(_play.play)
-app.command()(_quiz.quiz)
-app.command()(_activity.activity)
-app.command()(_path.path)
-app.command()(_plot.plot)
-app.command()(_experiment.experiment)
-app.command()(_sweep.sweep)
-app.command()(_bench.bench)
+for _command in (
+    _maps.maps,
+    _maps.show,
+    _maps.solve,
+    _examples.examples,
+    _train.train,
+    _lab.lab,
+    _play.play,
+    _quiz.quiz,
+    _activity.activity,
+    _path.path,
+    _plot.plot,
+    _experiment.experiment,
+    _sweep.sweep,
+    _bench.bench,
+):
+    # LabCommand: the help shows no type after a flag (see rewardlab.cli._help).
+    app.command(cls=LabCommand)(_command)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import sys
 from typing import Annotated, Any
 
 import typer
 
-from rewardlab.cli._common import JsonFlag, console, print_json
+from rewardlab.cli._common import JsonFlag, print_json
 
 SizeOption = Annotated[
     str,
@@ -28,7 +29,9 @@ def bench(size: SizeOption = "full", as_json: JsonFlag = False) -> None:
     if as_json:
         print_json(report)
         return
-    console().print(markdown_tables(report), markup=False)
+    # Plain text, never wrapped to the terminal's width: a Markdown table cut across two
+    # lines is no table, and `rewardlab bench > file` would get rich's 80 columns.
+    sys.stdout.write(markdown_tables(report) + "\n")
 
 
 def markdown_tables(report: dict[str, Any]) -> str:

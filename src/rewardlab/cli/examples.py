@@ -11,7 +11,7 @@ from rewardlab.cli._common import JsonFlag, SeedOption, console, print_json
 
 def examples(
     example_id: Annotated[
-        str | None, typer.Argument(metavar="[ID]", help="Which example to run (omit to list them).")
+        str | None, typer.Argument(metavar="ID", help="Which example to run (omit to list them).")
     ] = None,
     seed: SeedOption = 0,
     as_json: JsonFlag = False,

@@ -11,10 +11,28 @@ import typer
 from rewardlab.cli._common import JsonFlag, console, print_json
 from rewardlab.cli.plot import check_folder
 
+EXPERIMENT_NAMES = (
+    "reward-per-move",
+    "shaping",
+    "no-exploration",
+    "too-much-exploration",
+    "too-few-episodes",
+    "no-wall-penalty",
+    "cliff-walk",
+    "max-bias",
+)
+"""The registry's names, in its order, for ``--help`` without importing the registry (it
+imports NumPy). A test keeps this equal to ``rewardlab.lessons.experiments.EXPERIMENTS``."""
+
 
 def experiment(
     name: Annotated[
-        str | None, typer.Argument(metavar="[NAME]", help="Which experiment (omit to list them).")
+        str | None,
+        typer.Argument(
+            metavar="NAME",
+            help=f"Which experiment: {', '.join(EXPERIMENT_NAMES)}. "
+            "Omit it to list them with what each shows.",
+        ),
     ] = None,
     seeds: Annotated[
         int | None, typer.Option("--seeds", help="How many seeds to average over (≥ 2).")

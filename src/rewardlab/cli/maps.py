@@ -25,7 +25,11 @@ def maps(as_json: JsonFlag = False) -> None:
 
     table = Table(title="Built-in maps")
     for column in ("name", "size", "what it teaches"):
-        table.add_column(column)
+        # Wrap, never crop: with the default "ellipsis", rich (15.0) cuts the last letter of
+        # a wrapped line holding a wide emoji (⭐, 🏁) — Text.rstrip_end counts characters,
+        # not cells, so a trailing space survives and the line looks one cell too long;
+        # "fold" trims only that space.
+        table.add_column(column, overflow="fold")
     for entry in entries:
         table.add_row(entry["name"], f"{entry['rows']} × {entry['cols']}", entry["summary"])
     console().print(table)

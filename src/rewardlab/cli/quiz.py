@@ -60,9 +60,14 @@ def parse_answer_list(text: str) -> dict[str, int | None]:
     for question, entry in zip(QUESTIONS, entries, strict=True):
         try:
             answers[question.id] = parse_answer(entry, len(question.options))
-        except ConfigError as error:
+        except ConfigError:
+            # parse_answer's own message is for typed answers ("press Enter"); say what an
+            # entry of --answers may be instead.
             raise ConfigError(
-                f"--answers, question {question.id}: {error}", field="answers"
+                f"--answers, question {question.id}: {entry.strip()!r} is not an option: "
+                f"type a number 1 to {len(question.options)}, or leave the entry empty "
+                "(or s) for a blank",
+                field="answers",
             ) from None
     return answers
 

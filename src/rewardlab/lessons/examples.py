@@ -135,7 +135,9 @@ for action in actions:
             "Robot moved to position: 3 | Reward: -1\n"
             "Robot reached the goal | Reward: 10\n",
             "The chapter's summary squeezes each step onto one line; the code really prints "
-            "four lines per step, with the running total (−1, −11, −12, −2) and a separator.",
+            "four lines per step, with the running total (−1, −11, −12, −2) and a separator, "
+            'and ends two of its lines with "." ("Robot entered danger.", "Robot reached the '
+            "goal.\"), which the chapter's Expected Output leaves out.",
         ),
         Example(
             "8.11",
