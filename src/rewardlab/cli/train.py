@@ -186,7 +186,7 @@ def train_seeds(
     share = summary["optimal_share"]
     out = console()
     out.print(
-        f"[bold]{summary['algo'].replace('_', '-')}[/] on [bold]{summary['env']}[/]: "
+        f"[bold]{LEARNERS[summary['algo']].label}[/] on [bold]{summary['env']}[/]: "
         f"{len(summary['seeds'])} seeds × {settings['episodes']} episodes, "
         f"{summary['steps']:,} steps in {summary['seconds']:.2f} s on {summary['workers']} "
         f"processes ({', '.join(summary['backends'])} backend)"
@@ -274,7 +274,7 @@ def show_result(result: Any) -> None:
 
     out = console()
     out.print(
-        f"[bold]{result.algo.replace('_', '-')}[/] on [bold]{result.env_name}[/]: "
+        f"[bold]{LEARNERS[result.algo].label}[/] on [bold]{result.env_name}[/]: "
         f"{len(result.returns)} episodes, {result.steps:,} steps in {result.seconds:.3f} s "
         f"({result.backend} backend)"
     )
