@@ -45,13 +45,13 @@ NEEDS = {"rewardlab sweep --backend ray": "ray"}
 """Commands that need an optional extra (skipped when it is not installed)."""
 
 EXIT_CODES = {
-    # +1 per move is the mistake the README's example shows, and a problem exits 1.
-    "rewardlab activity 1 --step 1": 1,
+    # −2 per move makes wandering worth more than arriving, and a problem exits 1.
+    "rewardlab activity 1 --step 2": 1,
 }
 """Commands whose documented exit code is not 0."""
 
 MAP = "S . . . .\n. . X . .\n. X . . .\n. . . X .\n. . . . G\n"
-FILES = {"my_room.txt": MAP, "my_grid.txt": MAP}
+FILES = {"my_room.txt": MAP, "my_grid.txt": MAP, "my-rewards.json": '{"goal": 10, "step": -1}\n'}
 """Files the README's commands name, made in the temporary folder (and ``q_table.npy``)."""
 
 OUTPUT_OPTIONS = ("--out", "--save", "--export", "--plot")
@@ -116,9 +116,6 @@ PASSAGES = [
         "Measured here:",
         ("rewardlab experiment cliff-walk",),
         end="Maximization bias:",
-        stale="README says SARSA's greedy path averages 15.6 steps; the experiment now prints "
-        "'SARSA's reaches the goal in 16 of 20 seeds, in 17.1 steps on average' (4cc2bbe): "
-        "left to the lead's rewrite of that section",
     ),
     Passage("Maximization bias:", ("rewardlab experiment max-bias",)),
     Passage("| `shaping` |", ("rewardlab experiment shaping --seeds 20 --out figures/",), "\n"),

@@ -16,12 +16,6 @@ from .conftest import Run
 
 COMMANDS = sorted(typer.main.get_command(app).commands)  # type: ignore[attr-defined]
 
-BRACKETS_FIXED_ELSEWHERE = {
-    "activity": "cli/activity.py (another engineer's file) declares metavar='[FILE]'; "
-    "typer adds the brackets itself, so it shows [[FILE]]: change it to metavar='FILE'",
-}
-"""Commands whose doubled brackets come from a file this branch does not own."""
-
 
 def _help(run: Run, *args: str) -> str:
     code, out, err = run(*args, "--help")
@@ -44,15 +38,7 @@ def test_experiment_help_reads_like_any_click_tool(run: Run) -> None:
     assert re.search(r"--seeds +<int> +How many seeds", out), out  # a value keeps its type
 
 
-@pytest.mark.parametrize(
-    "command",
-    [
-        pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=BRACKETS_FIXED_ELSEWHERE[c]))
-        if c in BRACKETS_FIXED_ELSEWHERE
-        else c
-        for c in COMMANDS
-    ],
-)
+@pytest.mark.parametrize("command", COMMANDS)
 def test_an_optional_argument_has_one_pair_of_brackets(run: Run, command: str) -> None:
     usage = next(line for line in _help(run, command).splitlines() if "Usage:" in line)
     assert "[[" not in usage and "]]" not in usage, usage

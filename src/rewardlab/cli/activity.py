@@ -195,7 +195,7 @@ def activity(
     file: Annotated[
         Path | None,
         typer.Argument(
-            metavar="[FILE]", help="Activity 2: a map file. Activity 3: a .npy/.csv file."
+            metavar="FILE", help="Activity 2: a map file. Activity 3: a .npy/.csv file."
         ),
     ] = None,
     table: Annotated[Path | None, typer.Option("--table", "-t", help=TABLE_HELP)] = None,
