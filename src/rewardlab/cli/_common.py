@@ -28,6 +28,26 @@ def print_json(payload: dict[str, Any]) -> None:
     sys.stdout.write(json.dumps(jsonable(payload), allow_nan=False) + "\n")
 
 
+def print_listing(
+    key: str, listing: list[dict[str, str]], title: str, headers: dict[str, str], *, as_json: bool
+) -> None:
+    """A list of things to run (examples, experiments): ``{key: listing}`` or a rich table.
+
+    ``headers`` maps each entry's field to its column title, in column order.
+    """
+    if as_json:
+        print_json({key: listing})
+        return
+    from rich.table import Table
+
+    table = Table(title=title)
+    for header in headers.values():
+        table.add_column(header)
+    for entry in listing:
+        table.add_row(*(entry[field] for field in headers))
+    console().print(table)
+
+
 def console() -> Any:
     """A rich console on stdout (imported on demand: rich is not needed for ``--help``)."""
     from rich.console import Console

@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from rewardlab.cli._common import JsonFlag, SeedOption, console, print_json
+from rewardlab.cli._common import JsonFlag, SeedOption, console, print_json, print_listing
 
 
 def examples(
@@ -21,17 +21,9 @@ def examples(
 
     if example_id is None:
         listing = [{"id": e.id, "section": e.section, "title": e.title} for e in EXAMPLES.values()]
-        if as_json:
-            print_json({"examples": listing})
-            return
-        from rich.table import Table
-
-        table = Table(title="The chapter's Python examples  (run one: rewardlab examples ID)")
-        for column in ("id", "section", "title"):
-            table.add_column(column)
-        for entry in listing:
-            table.add_row(entry["id"], entry["section"], entry["title"])
-        console().print(table)
+        title = "The chapter's Python examples  (run one: rewardlab examples ID)"
+        columns = {"id": "id", "section": "section", "title": "title"}
+        print_listing("examples", listing, title, columns, as_json=as_json)
         return
     run = run_example(example_id, seed=seed)
     if as_json:

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from rewardlab.cli._common import JsonFlag, console, print_json
+from rewardlab.cli._common import JsonFlag, console, print_json, print_listing
 from rewardlab.cli.plot import check_folder
 
 EXPERIMENT_NAMES = (
@@ -53,17 +53,9 @@ def experiment(
         listing = [
             {"name": e.name, "title": e.title, "section": e.section} for e in EXPERIMENTS.values()
         ]
-        if as_json:
-            print_json({"experiments": listing})
-            return
-        from rich.table import Table
-
-        table = Table(title="Experiments  (run one: rewardlab experiment NAME)")
-        for column in ("name", "what it shows", "chapter"):
-            table.add_column(column)
-        for entry in listing:
-            table.add_row(entry["name"], entry["title"], entry["section"])
-        console().print(table)
+        title = "Experiments  (run one: rewardlab experiment NAME)"
+        columns = {"name": "name", "title": "what it shows", "section": "chapter"}
+        print_listing("experiments", listing, title, columns, as_json=as_json)
         return
     chosen = find(name)
     if out is not None:
