@@ -25,27 +25,22 @@ def _no_metavar_for_flags(params: Iterable[object]) -> None:
             param.metavar = ""
 
 
-class LabCommand(TyperCommand):
+class _FlagsShowNoType:
+    """Mixed into a click command: its flags and its ``--help`` get an empty metavar."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        _no_metavar_for_flags(getattr(self, "params", ()))
+
+    def get_help_option(self, ctx: Any) -> Any:  # ctx: click's Context
+        option = super().get_help_option(ctx)  # type: ignore[misc]
+        _no_metavar_for_flags([option])
+        return option
+
+
+class LabCommand(_FlagsShowNoType, TyperCommand):
     """A Typer command whose help shows no type after a flag."""
 
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        _no_metavar_for_flags(self.params)
 
-    def get_help_option(self, ctx: Any) -> TyperOption | None:  # ctx: click's Context
-        option = super().get_help_option(ctx)
-        _no_metavar_for_flags([option])
-        return option
-
-
-class LabGroup(TyperGroup):
+class LabGroup(_FlagsShowNoType, TyperGroup):
     """The ``rewardlab`` group, whose own ``--help`` shows no type either."""
-
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        _no_metavar_for_flags(self.params)
-
-    def get_help_option(self, ctx: Any) -> TyperOption | None:  # ctx: click's Context
-        option = super().get_help_option(ctx)
-        _no_metavar_for_flags([option])
-        return option
