@@ -22,7 +22,8 @@ from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.mazes import generate_maze
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import ConvergenceError
-from rewardlab.planning.result import TIE_TOLERANCE, PlanResult
+from rewardlab.planning.greedy import TIE_TOLERANCE
+from rewardlab.planning.result import PlanResult
 from rewardlab.planning.value_iteration import check_gamma, q_from_v, value_iteration
 
 SIDES = (50, 200)

@@ -117,8 +117,8 @@ def reference_outcomes(
     table = {}
     for r in range(rows):
         for c in range(cols):
-            cell = grid[r][c]
-            if cell in "#Gg" or (cell == "X" and danger_mode == "end"):
+            symbol = grid[r][c]
+            if symbol in "#Gg" or (symbol == "X" and danger_mode == "end"):
                 continue
             for action in range(4):
                 moves = [(1.0 - slip, action)]

@@ -5,11 +5,17 @@ from __future__ import annotations
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
+from matplotlib.axes import Axes
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Rectangle
+from matplotlib.text import Annotation
+from numpy.typing import ArrayLike, NDArray
 
 import rewardlab as rl
 from rewardlab import plots
@@ -31,6 +37,23 @@ def _save(fig: Figure, path: Path) -> bytes:
     return path.read_bytes()
 
 
+def _array(data: ArrayLike) -> NDArray[Any]:
+    """Matplotlib types the data it hands back as ``ArrayLike``; our plots store arrays."""
+    assert isinstance(data, np.ndarray), type(data)
+    return data
+
+
+def _ydata(line: Line2D) -> NDArray[Any]:
+    return _array(line.get_ydata())
+
+
+def _bars(ax: Axes) -> list[Rectangle]:
+    """The bars of a bar chart (``ax.patches`` is typed as plain ``Patch``)."""
+    bars = [patch for patch in ax.patches if isinstance(patch, Rectangle)]
+    assert len(bars) == len(ax.patches)
+    return bars
+
+
 def test_moving_average_is_trailing_and_full_length() -> None:
     assert plots.moving_average([1, 2, 3, 4], 2).tolist() == [1.0, 1.5, 2.5, 3.5]
     assert plots.moving_average([[0, 2], [4, 4]], 5).tolist() == [[0.0, 1.0], [4.0, 4.0]]
@@ -43,9 +66,7 @@ def test_learning_curve_of_a_training_run(tmp_path: Path) -> None:
     fig = plots.learning_curve(result, window=10)
     raw, smooth = fig.axes[0].get_lines()
     assert np.array_equal(raw.get_ydata(), result.returns)
-    assert np.allclose(
-        smooth.get_ydata()[9:], np.convolve(result.returns, np.ones(10) / 10, "valid")
-    )
+    assert np.allclose(_ydata(smooth)[9:], np.convolve(result.returns, np.ones(10) / 10, "valid"))
     assert _save(fig, tmp_path / "curve.png").startswith(PNG_MAGIC)
 
 
@@ -59,8 +80,8 @@ def test_curve_band_draws_mean_and_spread(tmp_path: Path) -> None:
     fig = plots.curve_band({"a": curves, "b": curves + 10})
     lines = fig.axes[0].get_lines()
     assert [line.get_label() for line in lines] == ["a (2 seeds)", "b (2 seeds)"]
-    assert lines[0].get_ydata().tolist() == [1.0, 3.0, 5.0]
-    band = fig.axes[0].collections[0].get_paths()[0].vertices
+    assert _ydata(lines[0]).tolist() == [1.0, 3.0, 5.0]
+    band = _array(fig.axes[0].collections[0].get_paths()[0].vertices)
     assert band[:, 1].min() == 0.0 and band[:, 1].max() == 6.0  # mean ± std = ±1
     assert _save(fig, tmp_path / "band.svg").lstrip().startswith(b"<?xml")
     with pytest.raises(ConfigError, match="one row per seed"):
@@ -90,9 +111,10 @@ def test_policy_arrows_one_per_decided_cell(
     arrows = [t for t in fig.axes[0].texts if t.get_text() == ""]
     assert len(arrows) == 24  # every cell but the goal
     first = arrows[0]  # the start cell (0, 0) moves right: the arrow points to +x
+    assert isinstance(first, Annotation)
     assert first.xy[0] > first.xyann[0] and first.xy[1] == first.xyann[1]
     (route,) = fig.axes[0].get_lines()
-    assert route.get_xdata().tolist() == [s % 5 for s in path]
+    assert _array(route.get_xdata()).tolist() == [s % 5 for s in path]
     assert _save(fig, tmp_path / "policy.png").startswith(PNG_MAGIC)
 
 
@@ -103,7 +125,9 @@ def test_q_triangles_colour_every_action(
     fig = plots.q_triangles(world, plan.q)
     (triangles,) = [c for c in fig.axes[0].collections if isinstance(c, PolyCollection)]
     assert len(triangles.get_paths()) == 24 * 4
-    assert np.allclose(triangles.get_array(), plan.q[:24].ravel())
+    shaded = triangles.get_array()
+    assert shaded is not None
+    assert np.allclose(shaded, plan.q[:24].ravel())
     bold = [
         t.get_text()
         for t in fig.axes[0].texts
@@ -129,8 +153,8 @@ def test_reward_graph_bars_and_running_total(tmp_path: Path) -> None:
     rewards = [-1.0, -10.0, -1.0, 10.0]  # the chapter's 8.10 walk
     fig = plots.reward_graph(rewards, labels=["right"] * 4)
     ax = fig.axes[0]
-    assert [bar.get_height() for bar in ax.patches] == rewards
-    assert ax.get_lines()[0].get_ydata().tolist() == [-1.0, -11.0, -12.0, -2.0]
+    assert [bar.get_height() for bar in _bars(ax)] == rewards
+    assert _ydata(ax.get_lines()[0]).tolist() == [-1.0, -11.0, -12.0, -2.0]
     assert ax.get_title().endswith("(total -2)")
     colours = [bar.get_facecolor()[:3] for bar in ax.patches]
     assert colours[0] == colours[1] != colours[3]

@@ -152,7 +152,7 @@ def test_dir_lists_every_public_name_before_any_is_loaded() -> None:
 
 def test_an_unknown_name_is_an_attribute_error() -> None:
     with pytest.raises(AttributeError, match="has no attribute 'no_such_name'"):
-        _ = rewardlab.no_such_name  # type: ignore[attr-defined]
+        _ = rewardlab.no_such_name
 
 
 def test_train_is_the_function_whatever_was_imported_first() -> None:

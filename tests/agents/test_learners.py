@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -12,10 +14,16 @@ TD_ALGOS = ["q_learning", "sarsa", "expected_sarsa", "double_q"]
 ALL_ALGOS = [*TD_ALGOS, "monte_carlo"]
 
 
+def is_optimal(result: rl.TrainResult) -> bool:
+    """The run's verdict; these tests train on envs with a model, so there always is one."""
+    assert result.optimal is not None
+    return result.optimal
+
+
 @pytest.mark.parametrize("algo", ALL_ALGOS)
 def test_each_learner_finds_the_optimal_policy_on_the_chapter_map(algo: str) -> None:
     optimal = [
-        rl.train("chapter", algo=algo, episodes=500, seed=seed).optimal for seed in range(10)
+        is_optimal(rl.train("chapter", algo=algo, episodes=500, seed=seed)) for seed in range(10)
     ]
     assert sum(optimal) >= 8, optimal
 
@@ -46,10 +54,14 @@ def test_same_seed_same_bytes_other_seed_other_bytes(algo: str) -> None:
 def test_training_leaves_global_random_state_alone() -> None:
     import random
 
-    legacy_numpy = np.random.get_state()[1].copy()  # noqa: NPY002 - the global state is the point
+    def legacy_numpy_key() -> Any:
+        # The legacy tuple's second item; numpy's stubs type a bare get_state() as the dict.
+        return np.random.get_state(legacy=False)["state"]["key"].copy()  # noqa: NPY002 - the global state is the point
+
+    legacy_numpy = legacy_numpy_key()
     stdlib = random.getstate()
     rl.train("chapter", episodes=50, seed=1)
-    assert np.array_equal(np.random.get_state()[1], legacy_numpy)  # noqa: NPY002
+    assert np.array_equal(legacy_numpy_key(), legacy_numpy)
     assert random.getstate() == stdlib
 
 
@@ -104,14 +116,14 @@ def test_cliff_walking_q_learning_walks_the_edge() -> None:
 def test_model_free_loop_equals_the_kernel_on_a_deterministic_env(
     algo: str, max_steps: int | None, schedule: str
 ) -> None:
-    class Opaque(gym.Wrapper):  # type: ignore[type-arg]
+    class Opaque(gym.Wrapper):
         """Hides the model so train() must use env.step."""
 
         @property
-        def unwrapped(self):  # type: ignore[no-untyped-def]
+        def unwrapped(self) -> gym.Env[Any, Any]:
             return self
 
-    settings = {
+    settings: dict[str, Any] = {
         "algo": algo,
         "episodes": 200,
         "seed": 4,
@@ -159,7 +171,7 @@ def test_evaluate_counts_successes_over_fresh_episodes() -> None:
         ({"temperature": 0.0}, "temperature must be > 0"),
     ],
 )
-def test_bad_hyper_parameters_are_refused_by_name(kwargs: dict, message: str) -> None:  # type: ignore[type-arg]
+def test_bad_hyper_parameters_are_refused_by_name(kwargs: dict[str, Any], message: str) -> None:
     with pytest.raises(rl.ConfigError, match=message) as error:
         rl.train("chapter", **{"episodes": 10, **kwargs})
     assert error.value.field in {*kwargs, "algo"}
@@ -174,14 +186,14 @@ def test_q_learning_learns_unseen_maps_for_nine_seeds_in_ten() -> None:
     ]
     for text in maps:
         world = rl.GridWorld.from_text(text)
-        optimal = [rl.train(world, episodes=1500, seed=seed).optimal for seed in range(10)]
+        optimal = [is_optimal(rl.train(world, episodes=1500, seed=seed)) for seed in range(10)]
         assert sum(optimal) >= 9, (text, optimal)
 
 
 @pytest.mark.slow
 def test_sarsa_earns_more_online_than_q_learning_on_the_cliff() -> None:
     env = gym.make("CliffWalking-v1")
-    settings = {"episodes": 500, "alpha": 0.5, "gamma": 1.0, "epsilon": 0.1}
+    settings: dict[str, Any] = {"episodes": 500, "alpha": 0.5, "gamma": 1.0, "epsilon": 0.1}
     q = np.mean(
         [rl.train(env, algo="q_learning", seed=s, **settings).returns for s in range(20)], 0
     )
@@ -193,7 +205,8 @@ def test_policy_agreement_counts_states_with_an_optimal_greedy_action() -> None:
     untrained = rl.train("line", episodes=1, seed=0)
     trained = rl.train("line", episodes=300, seed=0, epsilon=0.3)
     assert trained.policy_agreement() == 1.0
-    assert untrained.policy_agreement() is not None and untrained.policy_agreement() < 1.0
+    agreement = untrained.policy_agreement()
+    assert agreement is not None and agreement < 1.0
 
 
 @pytest.mark.parametrize(
@@ -203,7 +216,13 @@ def test_policy_agreement_counts_states_with_an_optimal_greedy_action() -> None:
 )
 def test_progress_reports_do_not_change_the_run(algo: str, backend: str) -> None:
     seen: list[tuple[int, int]] = []
-    settings = {"algo": algo, "episodes": 250, "seed": 5, "trace": 40, "backend": backend}
+    settings: dict[str, Any] = {
+        "algo": algo,
+        "episodes": 250,
+        "seed": 5,
+        "trace": 40,
+        "backend": backend,
+    }
     watched = rl.train(
         "slippery", progress=lambda done, total: seen.append((done, total)), **settings
     )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 
@@ -24,7 +26,7 @@ def test_bad_seed_text_is_refused(text: str) -> None:
 
 @pytest.mark.parametrize("backend", ["python", "numba"])
 def test_workers_do_not_change_results(backend: str) -> None:
-    settings = {"algo": "sarsa", "episodes": 60, "backend": backend}
+    settings: dict[str, Any] = {"algo": "sarsa", "episodes": 60, "backend": backend}
     one = train_many("cliff", seeds="0-5", workers=1, **settings)
     two = train_many("cliff", seeds="0-5", workers=2, **settings)
     assert one.seeds == two.seeds == [0, 1, 2, 3, 4, 5]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -58,7 +59,7 @@ def test_a_sweep_on_ray_matches_processes() -> None:
     assert np.array_equal(on_ray.curves, local.curves)
 
 
-def test_sweep_command_writes_table_and_plot(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_sweep_command_writes_table_and_plot(tmp_path: Path) -> None:
     result = CliRunner().invoke(
         app,
         [

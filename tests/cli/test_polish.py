@@ -14,7 +14,14 @@ from rewardlab.cli import app
 
 from .conftest import Run
 
-COMMANDS = sorted(typer.main.get_command(app).commands)  # type: ignore[attr-defined]
+
+def _command_names() -> list[str]:
+    group = typer.main.get_command(app)
+    assert isinstance(group, typer.core.TyperGroup)  # several commands make a group
+    return sorted(group.commands)
+
+
+COMMANDS = _command_names()
 
 
 def _help(run: Run, *args: str) -> str:

@@ -2,16 +2,19 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import gymnasium as gym
 import numpy as np
 import pytest
 
-from rewardlab import train
+from rewardlab import TrainResult, train
 from rewardlab.agents.config import SCHEDULES
 from rewardlab.envs.maps import load_map
 
 ALGOS = ("q_learning", "sarsa", "expected_sarsa", "double_q")
-ENVS = {
+ENVS: dict[str, Callable[[], object]] = {
     "cliff": lambda: "cliff",
     "slippery chapter": lambda: load_map("chapter").replace(slip=0.2),
     "FrozenLake 4x4 slippery (P table)": lambda: gym.make("FrozenLake-v1", is_slippery=True),
@@ -19,7 +22,7 @@ ENVS = {
 }
 
 
-def _fields(result):  # type: ignore[no-untyped-def]
+def _fields(result: TrainResult) -> tuple[list[bytes], list[dict[str, Any]]]:
     arrays = (result.q, result.returns, result.lengths, result.successes, result.explored)
     return [a.tobytes() for a in arrays], result.trace
 

@@ -11,13 +11,16 @@ from rewardlab.envs.mdp import Event
 UP, RIGHT, DOWN, LEFT = (int(a) for a in rl.Action)
 
 
-def outcome(world: rl.GridWorld, state: int, action: int, k: int = 0) -> tuple:  # type: ignore[type-arg]
+def outcome(
+    world: rl.GridWorld, state: int, action: int, k: int = 0
+) -> tuple[int, float, bool, Event]:
     mdp = world.mdp()
+    assert mdp.event is not None  # a grid world labels every outcome
     return (
         int(mdp.next_state[state, action, k]),
         float(mdp.reward[state, action, k]),
         bool(mdp.terminated[state, action, k]),
-        Event(int(mdp.event[state, action, k])),  # type: ignore[index]
+        Event(int(mdp.event[state, action, k])),
     )
 
 
@@ -60,7 +63,8 @@ def test_slip_sends_the_robot_sideways_half_each_way() -> None:
     mdp = world.mdp()
     assert mdp.prob[4, UP].tolist() == pytest.approx([0.8, 0.1, 0.1])
     assert sorted(int(s) for s in mdp.next_state[4, UP]) == [1, 3, 5]  # up, left, right
-    assert mdp.slipped[4, UP].tolist() == [False, True, True]  # type: ignore[union-attr]
+    assert mdp.slipped is not None
+    assert mdp.slipped[4, UP].tolist() == [False, True, True]
 
 
 def test_shaping_rewards_moving_closer() -> None:
@@ -91,9 +95,9 @@ def test_bad_settings_name_the_field() -> None:
     with pytest.raises(rl.ConfigError, match="slip does not apply to the line map; its settings"):
         rl.load_map("line", slip=0.1)
     with pytest.raises(rl.ConfigError, match="n_states must be a whole number from 2 to 10000"):
-        rl.LineWorld(n_states=5.5)  # type: ignore[arg-type]
+        rl.LineWorld(n_states=5.5)  # type: ignore[arg-type]  # a float on purpose
     with pytest.raises(rl.ConfigError, match="goal must be a whole number from 0 to 4, got '4'"):
-        rl.LineWorld(goal="4")  # type: ignore[arg-type]
+        rl.LineWorld(goal="4")  # type: ignore[arg-type]  # a string on purpose
     with pytest.raises(rl.ConfigError, match="danger must be one of continue, end, restart"):
         rl.load_map("chapter", danger="explode")
     with pytest.raises(rl.ConfigError, match="reward 'goal' must be a finite number"):

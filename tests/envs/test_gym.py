@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import warnings
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -21,7 +22,9 @@ import rewardlab as rl
         ("rewardlab/LineWorld-v0", {"danger": 2, "render_mode": "ansi"}),
     ],
 )
-def test_registered_ids_pass_the_env_checker_without_warnings(env_id: str, kwargs: dict) -> None:  # type: ignore[type-arg]
+def test_registered_ids_pass_the_env_checker_without_warnings(
+    env_id: str, kwargs: dict[str, Any]
+) -> None:
     env = gym.make(env_id, **kwargs)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -37,6 +40,7 @@ def test_info_explains_each_step_and_ansi_draws_the_grid() -> None:
     assert (state, reward, terminated, truncated) == (0, -5.0, False, False)
     assert info["event"] == "wall" and info["message"] == "hit the wall: -5"
     picture = env.render()
+    assert isinstance(picture, str)  # render_mode="ansi"
     assert picture.splitlines()[0].startswith("🤖")
     assert "🏁" in picture and "⚠️" in picture
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -48,7 +50,7 @@ def test_unknown_map_name_lists_the_built_in_maps() -> None:
         rl.load_map("no-such-map")
 
 
-def test_map_files_load_by_path(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_map_files_load_by_path(tmp_path: Path) -> None:
     path = tmp_path / "room.txt"
     path.write_text("S . #\n. . G\n", encoding="utf-8")
     world = rl.load_map(str(path))
@@ -57,7 +59,7 @@ def test_map_files_load_by_path(tmp_path) -> None:  # type: ignore[no-untyped-de
     assert world.layout.rows == ("S.#", "..G")
 
 
-def test_a_broken_map_file_error_names_the_file(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_a_broken_map_file_error_names_the_file(tmp_path: Path) -> None:
     path = tmp_path / "bad.txt"
     path.write_text("S . Z\n", encoding="utf-8")
     with pytest.raises(LayoutError, match=r"bad.txt: row 1, column 3: found 'Z'"):

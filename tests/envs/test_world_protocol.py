@@ -175,7 +175,7 @@ def test_a_spec_as_old_run_files_hold_it_still_rebuilds() -> None:
 )
 def test_a_bad_spec_is_refused_by_name(spec: object, field: str, message: str) -> None:
     with pytest.raises(rl.ConfigError, match=message) as caught:
-        world_from_spec(spec)  # type: ignore[arg-type]
+        world_from_spec(spec)  # type: ignore[arg-type]  # some specs are not mappings on purpose
     assert caught.value.field == field
 
 
@@ -186,7 +186,7 @@ def test_a_run_file_with_an_unknown_world_kind_is_damaged(tmp_path: Path) -> Non
     meta = json.loads(str(entries["meta"]))
     assert meta["world"] == rl.load_map("line").spec()
     entries["meta"] = np.array(json.dumps({**meta, "world": {**meta["world"], "kind": "ring"}}))
-    np.savez(tmp_path / "damaged.npz", **entries)  # type: ignore[arg-type]
+    np.savez(tmp_path / "damaged.npz", **entries)
     with pytest.raises(rl.RunFileError, match="is damaged: unknown world kind 'ring'"):
         rl.load_run(tmp_path / "damaged.npz")
 
@@ -234,8 +234,10 @@ def _isinstance_targets(tree: ast.AST) -> list[tuple[int, str]]:
     found = []
     for node in ast.walk(tree):
         if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "isinstance":
-            classes = node.args[1] if len(node.args) > 1 else None
-            names = [n for n in ast.walk(classes) if isinstance(n, ast.Name | ast.Attribute)]
+            classes = node.args[1:2]  # isinstance(obj, classes)
+            names = [
+                n for c in classes for n in ast.walk(c) if isinstance(n, ast.Name | ast.Attribute)
+            ]
             found += [(node.lineno, getattr(n, "id", getattr(n, "attr", ""))) for n in names]
         elif isinstance(node, ast.MatchClass):
             found.append((node.lineno, ast.unparse(node.cls).rsplit(".", 1)[-1]))

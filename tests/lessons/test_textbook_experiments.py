@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from rewardlab.lessons.experiments.cliff_walk import CLIFF_WALK
+from rewardlab.lessons.experiments.cliff_walk import CLIFF_WALK, CliffResult
 from rewardlab.lessons.experiments.max_bias import MAX_BIAS, bias_mdp
 from rewardlab.planning import value_iteration
 
@@ -22,6 +24,7 @@ def test_the_bias_mdp_prefers_right_and_pays_minus_point_one_on_the_left() -> No
 @pytest.mark.slow
 def test_sarsa_earns_more_online_and_q_learning_walks_the_edge() -> None:
     result = CLIFF_WALK.run()
+    assert isinstance(result, CliffResult)  # Experiment.run is typed as the base result
     q_learning, sarsa = result.arm("Q-learning"), result.arm("SARSA")
     assert sarsa.mean("online_return") > -35 > -42 > q_learning.mean("online_return")
     assert q_learning.mean("edge_path") >= 0.9
@@ -58,7 +61,7 @@ def test_double_q_learning_removes_the_maximization_bias() -> None:
     assert "1%, not the book's 5%, because A has 10 actions" in result.conclusion
 
 
-def test_experiment_figures_render(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_experiment_figures_render(tmp_path: Path) -> None:
     for experiment in (CLIFF_WALK, MAX_BIAS):
         result = experiment.run(seeds=2, episodes=30)
         path = tmp_path / f"{experiment.name}.png"
