@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -9,7 +12,7 @@ import pytest
 import rewardlab as rl
 
 
-def test_save_load_round_trip(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_save_load_round_trip(tmp_path: Path) -> None:
     result = rl.train("cliff", algo="sarsa", episodes=100, seed=2, trace=3)
     path = rl.save_run(result, tmp_path / "run")
     assert path.name == "run.npz"
@@ -23,20 +26,20 @@ def test_save_load_round_trip(tmp_path) -> None:  # type: ignore[no-untyped-def]
     assert [p.name for p in tmp_path.iterdir()] == ["run.npz"]  # no temp file left behind
 
 
-def test_a_planted_pickle_is_refused_and_never_run(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_a_planted_pickle_is_refused_and_never_run(tmp_path: Path) -> None:
     import pickle
 
     marker = tmp_path / "ran"
 
     class Payload:
-        def __reduce__(self):  # type: ignore[no-untyped-def]
+        def __reduce__(self) -> tuple[Any, ...]:
             return (marker.write_text, ("pwned",))
 
     planted = tmp_path / "run.npz"
     planted.write_bytes(pickle.dumps(Payload()))
     with pytest.raises(rl.RunFileError, match="pickled data is refused"):
         rl.load_run(planted)
-    arrays = {
+    arrays: dict[str, Any] = {
         name: np.zeros(1) for name in ("returns", "lengths", "epsilons", "successes", "explored")
     }
     np.savez(
@@ -50,7 +53,7 @@ def test_a_planted_pickle_is_refused_and_never_run(tmp_path) -> None:  # type: i
     assert not marker.exists()
 
 
-def test_loading_a_missing_or_foreign_file_says_what_is_wrong(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_loading_a_missing_or_foreign_file_says_what_is_wrong(tmp_path: Path) -> None:
     with pytest.raises(rl.RunFileError, match="no run file at"):
         rl.load_run(tmp_path / "absent.npz")
     np.savez(tmp_path / "other.npz", weights=np.zeros(3))
@@ -58,7 +61,7 @@ def test_loading_a_missing_or_foreign_file_says_what_is_wrong(tmp_path) -> None:
         rl.load_run(tmp_path / "other.npz")
 
 
-def test_exports_are_csv_and_json(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_exports_are_csv_and_json(tmp_path: Path) -> None:
     import json
 
     from rewardlab.agents.saving import export_run
@@ -86,13 +89,15 @@ def test_exports_are_csv_and_json(tmp_path) -> None:  # type: ignore[no-untyped-
         ({"returns": np.zeros(3)}, "its curves are not one per episode"),
     ],
 )
-def test_a_damaged_run_file_is_refused_by_name(tmp_path, changes, message) -> None:  # type: ignore[no-untyped-def]
+def test_a_damaged_run_file_is_refused_by_name(
+    tmp_path: Path, changes: dict[str, Any], message: str
+) -> None:
     saved = rl.save_run(rl.train("chapter", episodes=20, seed=0), tmp_path / "run")
     with pytest.raises(rl.RunFileError, match=message):
         rl.load_run(_resave(saved, tmp_path, **changes))
 
 
-def test_a_gymnasium_run_keeps_its_model(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_a_gymnasium_run_keeps_its_model(tmp_path: Path) -> None:
     result = rl.train(gym.make("CliffWalking-v1"), episodes=200, seed=1, alpha=0.5, gamma=1.0)
     loaded = rl.load_run(rl.save_run(result, tmp_path / "cliff"))
     assert loaded.mdp is not None and loaded.world is None
@@ -103,7 +108,7 @@ def test_a_gymnasium_run_keeps_its_model(tmp_path) -> None:  # type: ignore[no-u
     assert loaded.evaluate(20).success_rate == result.evaluate(20).success_rate
 
 
-def test_saved_files_are_readable_and_a_failed_save_keeps_the_old_one(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_saved_files_are_readable_and_a_failed_save_keeps_the_old_one(tmp_path: Path) -> None:
     import os
     import stat
 
@@ -115,7 +120,7 @@ def test_saved_files_are_readable_and_a_failed_save_keeps_the_old_one(tmp_path) 
     assert stat.S_IMODE(target.stat().st_mode) == 0o666 & ~mask
     before = target.read_bytes()
 
-    def fail_half_way(file) -> None:  # type: ignore[no-untyped-def]
+    def fail_half_way(file: Any) -> None:
         file.write(b"half a file")
         raise RuntimeError("disk unplugged")
 
@@ -125,14 +130,14 @@ def test_saved_files_are_readable_and_a_failed_save_keeps_the_old_one(tmp_path) 
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.npz"]
 
 
-def test_saving_where_no_folder_can_be_made_names_the_path(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_saving_where_no_folder_can_be_made_names_the_path(tmp_path: Path) -> None:
     blocker = tmp_path / "a-file"
     blocker.write_text("not a folder")
     with pytest.raises(rl.RunFileError, match=r"cannot write '.*a-file/run.npz'"):
         rl.save_run(rl.train("line", episodes=5, seed=0), blocker / "run.npz")
 
 
-def _resave(path, tmp_path, **changes):  # type: ignore[no-untyped-def]
+def _resave(path: Path, tmp_path: Path, **changes: Any) -> Path:
     """A copy of the run file at ``path`` with some entries replaced."""
     import json
 

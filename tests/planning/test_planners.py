@@ -28,8 +28,9 @@ def test_chapter_start_value_is_eight_moves_to_the_goal() -> None:
 def test_every_built_in_map_matches_the_reference(name: str) -> None:
     world = rl.load_map(name)
     plan = rl.value_iteration(world, gamma=0.9)
-    for (r, c), value in reference_values(world.layout.to_text(), 0.9).items():
-        assert plan.v[world.layout.state(r, c)] == pytest.approx(value, abs=1e-6)
+    n_cols = world.shape[1]
+    for (r, c), value in reference_values("\n".join(world.rows()), 0.9).items():
+        assert plan.v[r * n_cols + c] == pytest.approx(value, abs=1e-6)
 
 
 @pytest.mark.parametrize("name", ["chapter", "slippery", "maze", "line-danger"])
@@ -89,7 +90,7 @@ def test_slip_and_danger_modes_match_the_reference(name: str, gamma: float, rule
         world = rl.load_map(name, slip=0.2, danger="end")
     plan = rl.value_iteration(world, gamma=gamma)
     expected = reference_values_from_outcomes(
-        reference_outcomes(world.layout.to_text(), **rules), gamma
+        reference_outcomes("\n".join(world.rows()), **rules), gamma
     )
     for state, value in expected.items():
         assert plan.v[state] == pytest.approx(value, abs=1e-8)

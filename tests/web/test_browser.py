@@ -456,7 +456,8 @@ def test_the_page_describes_every_outcome_in_the_librarys_words(lab: Page) -> No
         cases,
     )
     for case, (plain, directed) in zip(cases, said, strict=True):
-        library = describe(Event[case["event"].upper()], case["reward"], case["slipped"])
+        event, reward, slipped = str(case["event"]), float(case["reward"]), bool(case["slipped"])
+        library = describe(Event[event.upper()], reward, slipped)
         assert plain == library, case
         # A move also says which way it went; nothing else changes.
         moved = Event.MOVE.message

@@ -13,6 +13,7 @@ from __future__ import annotations
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 import schemathesis
@@ -49,7 +50,7 @@ MAP_RULES = {"POST /api/maps/compile", "POST /api/solve", "POST /api/train", "PO
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],
 )
-def test_every_operation_keeps_its_schema(case: Case) -> None:
+def test_every_operation_keeps_its_schema(case: Case[Any]) -> None:
     if case.operation.label in MAP_RULES:
         case.call_and_validate(excluded_checks=[positive_data_acceptance])
     else:

@@ -28,13 +28,14 @@ def test_the_line_maps_tables_have_one_row_no_rules_and_two_arrows() -> None:
 @pytest.mark.parametrize("body", [{"danger": "end"}, {"slip": 0.1}, {"danger": "end", "slip": 0.1}])
 def test_a_rule_the_line_lacks_is_refused_by_name(body: dict[str, object]) -> None:
     with pytest.raises(ConfigError) as caught:
-        worlds.world_from(WorldIn(map="line", **body))  # type: ignore[arg-type]
+        worlds.world_from(WorldIn.model_validate({"map": "line", **body}))
     field = next(iter(body))
     assert str(caught.value) == f"{field} does not apply to the 1-D map 'line'; leave it out"
     assert caught.value.field == field
 
 
 def test_a_built_in_grid_takes_the_requests_rules_and_settings() -> None:
-    world = worlds.world_from(WorldIn(map="chapter", danger="restart", slip=0.2, max_steps=9))
+    body = {"map": "chapter", "danger": "restart", "slip": 0.2, "max_steps": 9}
+    world = worlds.world_from(WorldIn.model_validate(body))
     assert world.rules() == {"danger": "restart", "slip": 0.2}
     assert (world.name, world.max_steps) == ("chapter", 9)
