@@ -44,12 +44,12 @@ def url(request: pytest.FixtureRequest, tmp_path: Path) -> str:
 
 def test_an_attempt_survives_reopening_the_database(url: str) -> None:
     first = Store(url)
-    saved = first.add_attempt("Asha", 5.0, {"q1": 0, "q2": None})
+    saved = first.add_attempt("Asha", 5.0, {"q1": "true", "q2": None})
     first.close()
     again = Store(url)
     [loaded] = again.attempts()
     assert (loaded.id, loaded.name, loaded.score) == (saved.id, "Asha", 5.0)
-    assert loaded.answers == {"q1": 0, "q2": None}
+    assert loaded.answers == {"q1": "true", "q2": None}
     assert loaded.created_at.tzinfo is UTC
     again.close()
 

@@ -15,13 +15,13 @@ from rewardlab.agents.learners import ALGORITHMS, LEARNERS
 from rewardlab.envs.maps import load_map, map_names
 from rewardlab.envs.mdp import SLIP_PREFIX, Event
 from rewardlab.jsonable import jsonable
-from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG
+from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG, QUESTIONS, served
 from rewardlab.planning import value_iteration
 from rewardlab.web import Settings, create_app
 
 UP, RIGHT, DOWN, LEFT = range(4)
-# One right option per question of the chapter's quiz, in order (q1 … q10).
-RIGHT_ANSWERS = [0, 1, 0, 0, 0, 0, 0, 2, 0, 0]
+# The right option of each question of the chapter's quiz, in order (q1 … q10).
+RIGHT_ANSWERS = [q.answer for q in QUESTIONS]
 
 
 def test_the_map_list_names_every_builtin_map(client: TestClient) -> None:
@@ -164,35 +164,77 @@ def test_solve_refuses_slip_on_the_line_world(client: TestClient) -> None:
 
 
 def test_the_quiz_is_the_chapters_ten_questions_without_answers(client: TestClient) -> None:
-    body = client.get("/api/quiz").json()
+    body = client.get("/api/quiz", params={"attempt": 3}).json()
     questions = body["questions"]
+    assert body["attempt"] == 3
     assert [q["id"] for q in questions] == [f"q{i}" for i in range(1, 11)]
     assert questions[0]["text"] == "Reinforcement Learning learns through rewards and penalties."
-    assert questions[0]["options"] == ["True", "False"]
+    assert questions[0]["options"] == [
+        {"id": "true", "text": "True"},
+        {"id": "false", "text": "False"},
+    ]
     assert len(questions[1]["options"]) == 4
     assert all(set(q) == {"id", "text", "options"} for q in questions)
+    assert all(set(o) == {"id", "text"} for q in questions for o in q["options"])
     assert body["marks"] == {"right": 1.0, "wrong": -0.5, "blank": 0.0}
 
 
+def test_an_attempt_number_fixes_the_order_of_the_options(client: TestClient) -> None:
+    picked = client.get("/api/quiz").json()
+    again = client.get("/api/quiz", params={"attempt": picked["attempt"]}).json()
+    assert again == picked
+    expected = [[o.id for o in q.options] for q in served(picked["attempt"])]
+    assert [[o["id"] for o in q["options"]] for q in picked["questions"]] == expected
+    orders = {
+        tuple(
+            o["id"] for o in client.get(f"/api/quiz?attempt={n}").json()["questions"][1]["options"]
+        )
+        for n in range(8)
+    }
+    assert len(orders) > 1
+
+
+@pytest.mark.parametrize("attempt", ["-1", str(limits.MAX_SEED + 1), "1.5", "two"])
+def test_an_attempt_number_out_of_range_is_refused(client: TestClient, attempt: str) -> None:
+    response = client.get("/api/quiz", params={"attempt": attempt})
+    assert response.status_code == 422 and response.json()["field"] == "attempt"
+
+
 def test_six_right_two_wrong_two_blank_scores_five(client: TestClient) -> None:
-    answers: dict[str, int | None] = {}
+    answers: dict[str, str | None] = {}
     for index, right in enumerate(RIGHT_ANSWERS[:6]):
         answers[f"q{index + 1}"] = right
-    answers["q7"] = 1  # False: wrong
-    answers["q8"] = 0  # a large penalty: wrong
+    answers["q7"] = "false"  # wrong
+    answers["q8"] = "large-penalty"  # wrong
     answers["q9"] = None
     body = client.post("/api/quiz/grade", json={"answers": answers, "name": "Ravi"}).json()
     assert (body["score"], body["correct"], body["wrong"], body["blank"]) == (5.0, 6, 2, 2)
     verdicts = [item["verdict"] for item in body["feedback"]]
     assert verdicts == ["correct"] * 6 + ["wrong", "wrong", "blank", "blank"]
-    assert body["feedback"][7]["answer_text"] == "A large positive reward"
+    assert body["feedback"][7] == {
+        "id": "q8",
+        "chosen": "large-penalty",
+        "answer": "large-reward",
+        "answer_text": "A large positive reward",
+        "verdict": "wrong",
+        "explanation": QUESTIONS[7].explanation,
+    }
     [stored] = client.get("/api/quiz/attempts").json()["attempts"]
     assert (stored["id"], stored["name"], stored["score"]) == (body["attempt_id"], "Ravi", 5.0)
-    assert stored["answers"]["q8"] == 0
+    assert stored["answers"]["q8"] == "large-penalty"
+
+
+def test_an_attempt_stored_as_positions_is_listed_as_option_ids(client: TestClient) -> None:
+    # Before options had ids the grader stored positions in the bank's order.
+    store = client.app.state.store  # type: ignore[attr-defined]
+    store.add_attempt("Old", 1.0, {"q1": 0, "q8": 2, "q9": None})
+    [stored] = client.get("/api/quiz/attempts").json()["attempts"]
+    assert stored["answers"] == {"q1": "true", "q8": "large-reward", "q9": None}
 
 
 @pytest.mark.parametrize(
-    "answers", [{"q11": 0}, {"q1": 2}, {"q2": -1}, {"q1": "True"}, {"q1": True}]
+    "answers",
+    [{"q11": "true"}, {"q1": "maybe"}, {"q2": "true"}, {"q2": 1}, {"q1": 0}, {"q1": True}],
 )
 def test_bad_answers_are_refused(client: TestClient, answers: dict[str, object]) -> None:
     response = client.post("/api/quiz/grade", json={"answers": answers})
@@ -202,7 +244,7 @@ def test_bad_answers_are_refused(client: TestClient, answers: dict[str, object])
 
 def test_an_attempt_survives_a_restart(database_url: str) -> None:
     with TestClient(create_app(Settings(database_url=database_url))) as first:
-        first.post("/api/quiz/grade", json={"answers": {"q1": 0}, "name": "Mei"})
+        first.post("/api/quiz/grade", json={"answers": {"q1": "true"}, "name": "Mei"})
     with TestClient(create_app(Settings(database_url=database_url))) as second:
         [attempt] = second.get("/api/quiz/attempts").json()["attempts"]
     assert (attempt["name"], attempt["score"]) == ("Mei", 1.0)
@@ -322,8 +364,6 @@ def test_a_field_takes_only_the_json_type_its_schema_names(
 
 def test_a_whole_float_counts_as_an_integer(client: TestClient) -> None:
     assert client.post("/api/solve", json={"map": "chapter", "max_steps": 10.0}).status_code == 200
-    graded = client.post("/api/quiz/grade", json={"answers": {"q1": 0.0}}).json()
-    assert graded["correct"] == 1
 
 
 def _trained(client: TestClient, **settings: object) -> dict[str, object]:

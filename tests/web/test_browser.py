@@ -11,8 +11,9 @@ from playwright.sync_api import ConsoleMessage, Page, expect
 
 from rewardlab.agents.config import SCHEDULES
 from rewardlab.agents.learners import LEARNERS
+from rewardlab.cli.quiz import guessing
 from rewardlab.envs.mdp import Event, describe
-from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG
+from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG, QUESTIONS, served
 from rewardlab.limits import (
     DEFAULT_TRACE,
     MAX_EPISODES,
@@ -237,17 +238,43 @@ def test_the_quiz_scores_mixed_answers_and_stores_the_attempt(lab: Page) -> None
     questions = lab.get_by_test_id("quiz-question")
     expect(questions).to_have_count(10)
     expect(questions.first.get_by_role("radio")).to_have_count(2)
-    right = [0, 1, 0, 0, 0, 0]
-    for index, option in enumerate(right):
-        questions.nth(index).get_by_role("radio").nth(option).check()
+    right = ["True", "The agent", "True", QUESTIONS[3].right().text, "True", "True"]
+    for index, text in enumerate(right):
+        questions.nth(index).get_by_role("radio", name=text, exact=True).check()
     questions.nth(6).get_by_role("radio", name="False").check()
     questions.nth(7).get_by_role("radio", name="A large penalty").check()
     lab.locator("#quiz-name").fill("Zara")
-    lab.get_by_test_id("quiz-submit").click()
+    with lab.expect_request("**/api/quiz/grade") as sent:
+        lab.get_by_test_id("quiz-submit").click()
+    answers = sent.value.post_data_json["answers"]
+    assert (answers["q2"], answers["q8"], answers["q10"]) == ("agent", "large-penalty", None)
     expect(lab.get_by_test_id("quiz-score")).to_have_text("5")
-    expect(questions.nth(7)).to_contain_text("The answer is “A large positive reward”")
+    shown = [text.strip() for text in questions.nth(7).locator("label").all_inner_texts()]
+    place = shown.index("A large positive reward") + 1
+    expect(questions.nth(7)).to_contain_text(
+        f"The answer is option {place}, “A large positive reward”"
+    )
     expect(questions.nth(9)).to_contain_text("Left blank")
     expect(lab.get_by_test_id("quiz-attempts")).to_contain_text("Zara: 5")
+
+
+def test_the_page_shows_the_options_in_the_order_its_attempt_number_gives(lab: Page) -> None:
+    with lab.expect_response(re.compile(r"/api/quiz$")) as answer:
+        lab.reload()
+    expect(lab.locator("body")).to_have_attribute("data-ready", "yes")
+    questions = lab.get_by_test_id("quiz-question")
+    for index, question in enumerate(served(answer.value.json()["attempt"])):
+        radios = questions.nth(index).get_by_role("radio")
+        values = radios.evaluate_all("inputs => inputs.map((input) => input.value)")
+        assert values == [option.id for option in question.options]
+        shown = questions.nth(index).locator("label").all_inner_texts()
+        assert [text.strip() for text in shown] == [option.text for option in question.options]
+
+
+def test_the_quiz_says_what_a_blind_guess_is_worth(lab: Page) -> None:
+    # The page works it out from the marks it is served; the terminal from the bank's.
+    expect(lab.get_by_test_id("quiz-guessing")).to_have_text(guessing(QUESTIONS))
+    expect(lab.locator("#s8-17")).not_to_contain_text("guessing has a cost")
 
 
 def test_a_stored_attempt_survives_a_server_restart(page: Page, tmp_path: Path) -> None:

@@ -1,19 +1,27 @@
 """`quiz`: the chapter's final assessment (8.17) in the terminal.
 
 The questions and the scoring (+1 right, −0.5 wrong, 0 blank) are the package's one quiz
-bank, :mod:`rewardlab.lessons.quiz`, the same the web lab uses. Answers are typed as
-option numbers followed by Enter; an empty line or ``s`` leaves a question blank.
+bank, :mod:`rewardlab.lessons.quiz`, the same the web lab uses. Each run shows the options
+of the multiple-choice questions in the order its seed gives (printed first, and chosen
+anew unless ``--seed`` is given). Answers are typed as option numbers in that order,
+followed by Enter; an empty line or ``s`` leaves a question blank.
 """
 
 from __future__ import annotations
 
+import secrets
 import sys
-from typing import Annotated, Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from rewardlab.cli._common import JsonFlag, print_json
 from rewardlab.errors import ConfigError
+from rewardlab.limits import MAX_SEED
+
+if TYPE_CHECKING:
+    from rewardlab.lessons.quiz import Grade, Question
 
 SKIP = ("", "s", "skip")
 
@@ -36,30 +44,35 @@ def parse_answer(text: str, n_options: int) -> int | None:
     )
 
 
-def parse_answer_list(text: str) -> dict[str, int | None]:
+def _chosen(question: Question, text: str) -> str | None:
+    """A typed answer to ``question`` as the option id it points at in the order shown."""
+    index = parse_answer(text, len(question.options))
+    return None if index is None else question.options[index].id
+
+
+def parse_answer_list(text: str, questions: Sequence[Question]) -> dict[str, str | None]:
     """``--answers "1,2,,s,1,1,2,3,1,"``: exactly one entry per question, in order.
 
-    A blank is an empty entry (or ``s``), so a short list is never read as "the rest blank".
+    Each number counts the options in the order ``questions`` shows them. A blank is an
+    empty entry (or ``s``), so a short list is never read as "the rest blank".
 
     Raises:
         ConfigError: a number of entries other than the number of questions, or an entry
             that is not an option of its question.
     """
-    from rewardlab.lessons.quiz import QUESTIONS
-
     entries = text.split(",")
-    if len(entries) != len(QUESTIONS):
-        blanks = ",".join(["1", "2", "", "1"] + [""] * (len(QUESTIONS) - 4))
+    if len(entries) != len(questions):
+        blanks = ",".join(["1", "2", "", "1"] + [""] * (len(questions) - 4))
         raise ConfigError(
             f"--answers has {len(entries)} entr{'y' if len(entries) == 1 else 'ies'} but the "
-            f"quiz has {len(QUESTIONS)} questions; give one per question, leaving blanks "
+            f"quiz has {len(questions)} questions; give one per question, leaving blanks "
             f'empty, e.g. "{blanks}"',
             field="answers",
         )
-    answers: dict[str, int | None] = {}
-    for question, entry in zip(QUESTIONS, entries, strict=True):
+    answers: dict[str, str | None] = {}
+    for question, entry in zip(questions, entries, strict=True):
         try:
-            answers[question.id] = parse_answer(entry, len(question.options))
+            answers[question.id] = _chosen(question, entry)
         except ConfigError as error:
             raise ConfigError(
                 f"--answers, question {question.id}: {error}", field="answers"
@@ -67,15 +80,35 @@ def parse_answer_list(text: str) -> dict[str, int | None]:
     return answers
 
 
-def _ask_all(screen: Any) -> dict[str, int | None]:
-    """Ask every question on ``screen``, reading typed lines from stdin."""
-    from rewardlab.lessons.quiz import QUESTIONS
+def signed(value: float) -> str:
+    """A mark as the chapter writes it: ``+1``, ``−0.5`` (a true minus sign), ``0``."""
+    if value == 0:
+        return "0"
+    return f"{'+' if value > 0 else '−'}{abs(value):g}"
 
-    answers: dict[str, int | None] = {}
-    for number, question in enumerate(QUESTIONS, start=1):
-        screen.print(f"\n[bold]Question {number} of {len(QUESTIONS)}[/]  {question.text}")
+
+def guessing(questions: Sequence[Question]) -> str:
+    """What a blind guess is worth, per number of options the quiz offers."""
+    from rewardlab.lessons.quiz import MARK_RIGHT, MARK_WRONG, guess_value
+
+    parts = []
+    for n in sorted({len(question.options) for question in questions}):
+        value = guess_value(n)
+        outcome = "pays" if value > 0 else "costs" if value < 0 else "breaks even"
+        parts.append(
+            f"{signed(value)} among {n} options (one chance in {n} of {signed(MARK_RIGHT)}, "
+            f"otherwise {signed(MARK_WRONG)}), so guessing {outcome}"
+        )
+    return "On average a blind guess scores " + "; ".join(parts) + "."
+
+
+def _ask_all(screen: Any, questions: Sequence[Question]) -> dict[str, str | None]:
+    """Ask every question on ``screen``, reading typed lines from stdin."""
+    answers: dict[str, str | None] = {}
+    for number, question in enumerate(questions, start=1):
+        screen.print(f"\n[bold]Question {number} of {len(questions)}[/]  {question.text}")
         for option_number, option in enumerate(question.options, start=1):
-            screen.print(f"  {option_number}) {option}")
+            screen.print(f"  {option_number}) {option.text}")
         while True:
             screen.print(f"Your answer (1-{len(question.options)}, Enter or s to skip): ", end="")
             line = sys.stdin.readline()
@@ -83,35 +116,36 @@ def _ask_all(screen: Any) -> dict[str, int | None]:
                 screen.print("\n[italic]No more input: the remaining questions are left blank.[/]")
                 return answers
             try:
-                answers[question.id] = parse_answer(line, len(question.options))
+                answers[question.id] = _chosen(question, line)
                 break
             except ConfigError as error:
                 screen.print(f"[red]{error}[/]")
     return answers
 
 
-def _show_grade(screen: Any, grade: Any) -> None:
+def _show_grade(screen: Any, grade: Grade, questions: Sequence[Question]) -> None:
     from rich.table import Table
 
-    from rewardlab.lessons.quiz import QUESTIONS
+    from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG
 
     table = Table(title="Feedback", show_lines=True)
     for column in ("#", "your answer", "verdict", "right answer and why"):
         table.add_column(column)
     styles = {"correct": "green", "wrong": "red", "blank": "yellow"}
-    for number, (question, item) in enumerate(zip(QUESTIONS, grade.feedback, strict=True), 1):
-        chosen = "—" if item["chosen"] is None else question.options[item["chosen"]]
+    for number, (question, item) in enumerate(zip(questions, grade.feedback, strict=True), 1):
+        chosen = question.option(item["chosen"] or "")
         verdict = item["verdict"]
         table.add_row(
             str(number),
-            chosen,
+            "—" if chosen is None else chosen.text,
             f"[{styles[verdict]}]{verdict}[/]",
             f"{item['answer_text']}: {item['explanation']}",
         )
     screen.print(table)
     screen.print(
         f"Your Score: [bold]{grade.score:g}[/] out of {grade.max_score:g}  "
-        f"({grade.correct} right × +1, {grade.wrong} wrong × −0.5, {grade.blank} blank × 0)"
+        f"({grade.correct} right × {signed(MARK_RIGHT)}, {grade.wrong} wrong × "
+        f"{signed(MARK_WRONG)}, {grade.blank} blank × {signed(MARK_BLANK)})"
     )
 
 
@@ -120,8 +154,19 @@ def quiz(
         str | None,
         typer.Option(
             "--answers",
-            help="Grade without asking: one option number per question, in order, "
-            'blanks left empty (or s), e.g. "1,2,,1,,,,,,".',
+            help="Grade without asking: one option number per question, in order, counting "
+            "the options in the order --seed shows them (so --answers needs --seed), blanks "
+            'left empty (or s), e.g. "1,2,,1,,,,,,".',
+        ),
+    ] = None,
+    seed: Annotated[
+        int | None,
+        typer.Option(
+            "--seed",
+            min=0,
+            max=MAX_SEED,
+            help="Which order to show the options in: the same seed shows the same order "
+            "again. Left out, a new order is picked and its seed printed first.",
         ),
     ] = None,
     as_json: JsonFlag = False,
@@ -129,20 +174,29 @@ def quiz(
     """Take the chapter's quiz: +1 for a right answer, −0.5 for a wrong one, 0 for a blank."""
     from rich.console import Console
 
-    from rewardlab.lessons.quiz import grade
+    from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG, grade, served
 
+    if answers is not None and seed is None:
+        raise ConfigError(
+            "--answers counts the options in the order a seed shows them: add --seed N, "
+            "with the seed `rewardlab quiz` printed when it showed you the questions",
+            field="seed",
+        )
+    attempt = secrets.randbelow(MAX_SEED + 1) if seed is None else seed
+    questions = served(attempt)
     # With --json the questions go to stderr, so stdout holds only the graded attempt.
     screen = Console(file=sys.stderr if as_json else sys.stdout, highlight=False)
     if answers is None:
         screen.print(
-            "[bold]Chapter 8 quiz[/]: each correct answer gives +1 mark, "
-            "each wrong answer −0.5, a blank 0."
+            f"[bold]Chapter 8 quiz[/], seed {attempt} (--seed {attempt} shows this order "
+            f"again): each correct answer gives {signed(MARK_RIGHT)} mark, each wrong answer "
+            f"{signed(MARK_WRONG)}, a blank {signed(MARK_BLANK)}. {guessing(questions)}"
         )
-        chosen = _ask_all(screen)
+        chosen = _ask_all(screen, questions)
     else:
-        chosen = parse_answer_list(answers)
+        chosen = parse_answer_list(answers, questions)
     result = grade(chosen)
     if as_json:
-        print_json(result.to_dict())
+        print_json({**result.to_dict(), "seed": attempt})
         return
-    _show_grade(screen, result)
+    _show_grade(screen, result, questions)

@@ -79,7 +79,9 @@ class QuizAttempt:
     id: int
     name: str
     score: float
-    answers: dict[str, int | None]
+    answers: dict[str, str | int | None]
+    """Question id → chosen option id (None: blank); attempts stored before options had
+    ids hold the option's position instead (:func:`rewardlab.lessons.quiz.stored_answer`)."""
     created_at: datetime
 
 
@@ -134,7 +136,7 @@ class Store:
     def close(self) -> None:
         self.engine.dispose()
 
-    def add_attempt(self, name: str, score: float, answers: dict[str, int | None]) -> QuizAttempt:
+    def add_attempt(self, name: str, score: float, answers: dict[str, str | None]) -> QuizAttempt:
         """Store one graded attempt and return it with its id and time."""
         row = _AttemptRow(
             name=name[:NAME_LENGTH], score=score, answers=answers, created_at=datetime.now(UTC)

@@ -268,10 +268,17 @@ class TrainOut(BaseModel):
     trace: list[TraceStepOut]
 
 
+class OptionOut(BaseModel):
+    id: str
+    """Names the option in answers and feedback, whatever place it is shown in."""
+    text: str
+
+
 class QuestionOut(BaseModel):
     id: str
     text: str
-    options: list[str]
+    options: list[OptionOut]
+    """In the order this attempt shows them: True, False, or shuffled for the attempt."""
 
 
 class MarksOut(BaseModel):
@@ -283,6 +290,8 @@ class MarksOut(BaseModel):
 
 
 class QuizOut(BaseModel):
+    attempt: int
+    """The number that fixed this order of the options: ask with it to see it again."""
     questions: list[QuestionOut]
     marks: MarksOut
 
@@ -290,27 +299,38 @@ class QuizOut(BaseModel):
 _ANSWERS_SCHEMA = {
     "type": "object",
     "properties": {
-        q.id: {
-            "anyOf": [
-                {"type": "integer", "minimum": 0, "maximum": len(q.options) - 1},
-                {"type": "null"},
-            ]
-        }
+        q.id: {"anyOf": [{"enum": [option.id for option in q.options]}, {"type": "null"}]}
         for q in QUESTIONS
     },
     "additionalProperties": False,
 }
-"""What the grader accepts, question by question; the grader itself checks ids and ranges."""
+"""What the grader accepts, question by question; the grader itself checks ids too."""
+
+
+Answers = Annotated[dict[str, str | None], WithJsonSchema(_ANSWERS_SCHEMA, mode="validation")]
 
 
 class GradeIn(_Strict):
-    # Strict (as every body is), so that true/false never pass as option 1/0.
-    answers: Annotated[
-        dict[str, Whole | None], WithJsonSchema(_ANSWERS_SCHEMA, mode="validation")
-    ] = Field(
-        ..., max_length=MAX_ANSWERS, description="Question id → chosen option index (null: blank)."
+    answers: Answers = Field(
+        ...,
+        max_length=MAX_ANSWERS,
+        description="Question id → chosen option id (null or left out: blank).",
     )
     name: str = Field("", max_length=NAME_LENGTH, description="The learner's name (optional).")
+
+
+class FeedbackOut(BaseModel):
+    """One question's verdict; the page marks the right option by ``answer``."""
+
+    id: str
+    """The question's id."""
+    chosen: str | None
+    """The option id answered, null for a blank."""
+    answer: str
+    """The right option's id."""
+    answer_text: str
+    verdict: Literal["correct", "wrong", "blank"]
+    explanation: str
 
 
 class GradeOut(BaseModel):
@@ -319,7 +339,7 @@ class GradeOut(BaseModel):
     correct: int
     wrong: int
     blank: int
-    feedback: list[dict[str, Any]]
+    feedback: list[FeedbackOut]
     attempt_id: int
 
 
@@ -327,7 +347,8 @@ class AttemptOut(BaseModel):
     id: int
     name: str
     score: float
-    answers: dict[str, int | None]
+    answers: dict[str, str | None]
+    """Question id → chosen option id (null: blank)."""
     created_at: datetime
 
 

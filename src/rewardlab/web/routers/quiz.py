@@ -2,16 +2,34 @@
 
 from __future__ import annotations
 
-from typing import Any
+import secrets
+from typing import Annotated, Any
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Query
 
-from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG, QUESTIONS, grade
+from rewardlab.lessons.quiz import (
+    MARK_BLANK,
+    MARK_RIGHT,
+    MARK_WRONG,
+    grade,
+    served,
+    stored_answer,
+)
+from rewardlab.limits import MAX_SEED
 from rewardlab.web.deps import StoreDep
 from rewardlab.web.errors import refusals
 from rewardlab.web.schemas import AttemptListOut, GradeIn, GradeOut, QuizOut
 
 router = APIRouter(prefix="/api/quiz", tags=["quiz"])
+
+Attempt = Annotated[
+    int | None,
+    Query(
+        ge=0,
+        le=MAX_SEED,
+        description="Fixes the order of the options; left out, the server picks one.",
+    ),
+]
 
 
 def marks() -> dict[str, float]:
@@ -19,10 +37,16 @@ def marks() -> dict[str, float]:
     return {"right": MARK_RIGHT, "wrong": MARK_WRONG, "blank": MARK_BLANK}
 
 
-@router.get("", response_model=QuizOut)
-def questions() -> dict[str, Any]:
-    """The ten questions in the chapter's order, with their options but not the answers."""
-    return {"questions": [q.public() for q in QUESTIONS], "marks": marks()}
+@router.get("", response_model=QuizOut, responses=refusals(422))
+def questions(attempt: Attempt = None) -> dict[str, Any]:
+    """The ten questions in the chapter's order, options shuffled per attempt, no answers."""
+    # Each visitor gets an order of their own unless they ask for one again.
+    number = secrets.randbelow(MAX_SEED + 1) if attempt is None else attempt
+    return {
+        "attempt": number,
+        "questions": [q.public() for q in served(number)],
+        "marks": marks(),
+    }
 
 
 @router.post(
@@ -30,8 +54,8 @@ def questions() -> dict[str, Any]:
     response_model=GradeOut,
     responses=refusals(400, 422),
     description=(
-        f"Score an attempt ({MARK_RIGHT:+g} right, {MARK_WRONG:+g} wrong, {MARK_BLANK:g} "
-        "blank), store it, and explain each answer."
+        f"Score an attempt by option id ({MARK_RIGHT:+g} right, {MARK_WRONG:+g} wrong, "
+        f"{MARK_BLANK:g} blank), store it, and explain each answer."
     ),
 )
 def grade_attempt(attempt: GradeIn, store: StoreDep) -> dict[str, Any]:
@@ -42,5 +66,13 @@ def grade_attempt(attempt: GradeIn, store: StoreDep) -> dict[str, Any]:
 
 @router.get("/attempts", response_model=AttemptListOut)
 def attempts(store: StoreDep) -> dict[str, Any]:
-    """The 20 most recent attempts, newest first."""
-    return {"attempts": store.attempts()}
+    """The 20 most recent attempts, newest first, answers as option ids."""
+    return {
+        "attempts": [
+            {
+                **vars(attempt),
+                "answers": {qid: stored_answer(qid, v) for qid, v in attempt.answers.items()},
+            }
+            for attempt in store.attempts()
+        ]
+    }

@@ -1,4 +1,5 @@
-// 8.17: the quiz. Questions come without answers; the server grades and stores each attempt.
+// 8.17: the quiz. Questions come without answers, their options in an order the server picks
+// per visit; answers are option ids, which the server grades and stores.
 
 import { api } from "./api.js";
 
@@ -7,6 +8,19 @@ function mark(value) {
   const rounded = Math.round(value * 1000) / 1000;
   if (rounded === 0) return "0";
   return rounded > 0 ? `+${rounded}` : `−${-rounded}`;
+}
+
+/** What a blind guess scores on average, for each number of options the questions offer. */
+function guessing(questions, marks) {
+  const counts = [...new Set(questions.map((question) => question.options.length))].sort((a, b) => a - b);
+  const parts = counts.map((n) => {
+    // One chance in n of the right mark, else the wrong one.
+    const value = marks.wrong + (marks.right - marks.wrong) / n;
+    const outcome = value > 0 ? "pays" : value < 0 ? "costs" : "breaks even";
+    return `${mark(value)} among ${n} options (one chance in ${n} of ${mark(marks.right)}, `
+      + `otherwise ${mark(marks.wrong)}), so guessing ${outcome}`;
+  });
+  return `On average a blind guess scores ${parts.join("; ")}.`;
 }
 
 export class Quiz {
@@ -34,8 +48,10 @@ export class Quiz {
     const { questions, marks } = await api("/api/quiz");
     this.questions = questions;
     this.marks = marks;
-    // The rules above the questions quote the same marks.
-    for (const node of this.form.closest("section").querySelectorAll("[data-mark]")) node.textContent = mark(marks[node.dataset.mark]);
+    // The rules above the questions quote the same marks, and what they make a guess worth.
+    const section = this.form.closest("section");
+    for (const node of section.querySelectorAll("[data-mark]")) node.textContent = mark(marks[node.dataset.mark]);
+    section.querySelector("#quiz-guessing").textContent = guessing(questions, marks);
     this.list.replaceChildren(...questions.map((question) => this.render(question)));
     await this.showAttempts();
   }
@@ -49,15 +65,17 @@ export class Quiz {
     const legend = document.createElement("legend");
     legend.textContent = question.text;
     fieldset.append(legend);
-    question.options.forEach((option, index) => {
+    // Each option answers by its id: the server grades ids, never places, since the order
+    // of the options changes from visit to visit.
+    for (const option of question.options) {
       const label = document.createElement("label");
       const input = document.createElement("input");
       input.type = "radio";
       input.name = question.id;
-      input.value = `${index}`;
-      label.append(input, ` ${option}`);
+      input.value = option.id;
+      label.append(input, ` ${option.text}`);
       fieldset.append(label);
-    });
+    }
     const feedback = document.createElement("p");
     feedback.className = "feedback";
     feedback.setAttribute("aria-live", "polite");
@@ -69,7 +87,7 @@ export class Quiz {
     const answers = {};
     for (const question of this.questions) {
       const chosen = this.form.querySelector(`input[name="${question.id}"]:checked`);
-      answers[question.id] = chosen ? Number(chosen.value) : null;
+      answers[question.id] = chosen ? chosen.value : null;
     }
     const name = this.form.querySelector("#quiz-name").value.trim();
     if (Object.values(answers).every((answer) => answer === null)) {
@@ -101,7 +119,9 @@ export class Quiz {
     }[item.verdict];
     const strong = document.createElement("strong");
     strong.textContent = verdict;
-    const answer = item.verdict === "correct" ? "" : ` The answer is “${item.answer_text}”.`;
+    const question = this.questions.find((each) => each.id === item.id);
+    const place = 1 + question.options.findIndex((option) => option.id === item.answer);
+    const answer = item.verdict === "correct" ? "" : ` The answer is option ${place}, “${item.answer_text}”.`;
     node.querySelector(".feedback").replaceChildren(strong, `${answer} ${item.explanation}`);
   }
 
