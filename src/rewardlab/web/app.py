@@ -6,6 +6,7 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from importlib.resources import files
 
+import swagger_ui_bundle
 from fastapi import FastAPI
 from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
@@ -40,6 +41,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         # refusals of its own parameters and body (400, 404, 422) where it is defined.
         responses=errors.refusals(405, 413),
         lifespan=lifespan,
+        # FastAPI's own /docs and /redoc load their scripts from a CDN, blank in a classroom
+        # with no internet: /docs is served from an installed package below, and ReDoc,
+        # which no package here ships, is left out.
+        docs_url=None,
+        redoc_url=None,
     )
     app.state.store = store
     app.state.settings = settings
@@ -49,12 +55,24 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     # The page ships inside the package, so it is found wherever the lab is installed. It is
     # mounted under /static rather than at /, where it would answer every wrong-method
     # request to the API as a missing file.
-    page = (files("rewardlab.web") / "static" / "index.html").read_text(encoding="utf-8")
+    static = files("rewardlab.web") / "static"
+    page = (static / "index.html").read_text(encoding="utf-8")
+    docs = (static / "docs.html").read_text(encoding="utf-8")
 
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
     def index() -> str:
         return page
 
+    @app.get("/docs", response_class=HTMLResponse, include_in_schema=False)
+    def api_docs() -> str:
+        """Swagger UI on this app's OpenAPI schema."""
+        return docs
+
+    app.mount(
+        "/docs/assets",
+        StaticFiles(directory=str(swagger_ui_bundle.swagger_ui_path)),
+        name="docs-assets",
+    )
     app.mount("/static", StaticFiles(packages=[("rewardlab.web", "static")]), name="static")
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
     return app
