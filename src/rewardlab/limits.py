@@ -25,8 +25,6 @@ MAX_BODY_BYTES = 64 * 1024
 """Largest JSON request body."""
 NAME_LENGTH = 80
 """Characters of a learner's or a design's name."""
-MAP_NAME_LENGTH = 40
-"""Characters of a built-in map's name in a request (the longest real one is far shorter)."""
 MAX_ANSWERS = 50
 """Entries of one quiz attempt's answers (the quiz has ten questions)."""
 MAX_RECORD_ID = 2**31 - 1
@@ -39,6 +37,12 @@ MAX_TEMPERATURE = 100.0
 """Largest softmax temperature τ a web request may set."""
 MAX_STEPS_WEB = 1_000
 """Largest time limit, in moves, a web request may set."""
+FULL_RUN_MAX_STEPS = MAX_ENV_STEPS // MAX_EPISODES
+"""Largest time limit, in moves, at which a training request may run MAX_EPISODES episodes."""
+LONG_EPISODES_MAX_RUN = MAX_ENV_STEPS // MAX_STEPS_WEB
+"""Episodes a training request may run when its time limit is above FULL_RUN_MAX_STEPS: with
+either rule, no request runs more than MAX_ENV_STEPS environment steps, and unlike a
+product of two fields, JSON Schema can state it (``anyOf``)."""
 SLIP_BELOW = 1.0
 """Slip must be below this: at 1 a move would never go its way."""
 

@@ -16,11 +16,16 @@ from pathlib import Path
 
 import pytest
 import schemathesis
-from hypothesis import HealthCheck, settings
-from schemathesis import Case
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from schemathesis import Case, HookContext, Response
 from schemathesis.checks import positive_data_acceptance
 
+from rewardlab.envs.layout import parse_layout
+from rewardlab.errors import LayoutError
+from rewardlab.limits import WEB_MAX_SIDE, WEB_MIN_SIDE
 from rewardlab.web import Settings, create_app
+from rewardlab.web.schemas import MAP_FORMAT
 
 _DATA = tempfile.TemporaryDirectory(prefix="rewardlab-schema-")
 APP = create_app(Settings(database_url=f"sqlite:///{Path(_DATA.name) / 'lab.sqlite3'}"))
@@ -34,13 +39,76 @@ def _clean_up() -> Iterator[None]:
     _DATA.cleanup()
 
 
-# Operations whose schema-valid bodies can still be refused with 422, by rules JSON Schema
-# cannot state: designed map text must have one S, a reachable G and rectangular rows (any
-# string fits the schema); danger and slip do not apply to the 1-D map; and episodes ×
-# max_steps must stay within 500,000 environment steps. For these, "schema-valid must be
-# accepted" does not hold by design, so that one check is off; every other check still runs,
-# and the 422 must still carry the error schema that names the field.
-MAP_RULES = {"POST /api/maps/compile", "POST /api/solve", "POST /api/train", "POST /api/designs"}
+# Designed map text is named by a JSON Schema `format` (its rules are too rich for a pattern:
+# one S, a goal S can reach, rows of one length); valid text for schema-valid requests comes
+# from this strategy, which builds such maps.
+@st.composite
+def _maps(draw: st.DrawFn) -> str:
+    n_rows = draw(st.integers(WEB_MIN_SIDE, WEB_MAX_SIDE))
+    n_cols = draw(st.integers(WEB_MIN_SIDE, WEB_MAX_SIDE))
+    cells = draw(
+        st.lists(st.sampled_from(".#Xg"), min_size=n_rows * n_cols, max_size=n_rows * n_cols)
+    )
+    start, goal = draw(
+        st.lists(st.integers(0, n_rows * n_cols - 1), min_size=2, max_size=2, unique=True)
+    )
+    (start_row, start_col), (goal_row, goal_col) = divmod(start, n_cols), divmod(goal, n_cols)
+    # An open way from S to the goal: along S's row, then down or up the goal's column.
+    for col in range(min(start_col, goal_col), max(start_col, goal_col) + 1):
+        cells[start_row * n_cols + col] = "."
+    for row in range(min(start_row, goal_row), max(start_row, goal_row) + 1):
+        cells[row * n_cols + goal_col] = "."
+    cells[start], cells[goal] = "S", "G"
+    gap = draw(st.sampled_from(["", " "]))
+    rows = [gap.join(cells[row * n_cols : (row + 1) * n_cols]) for row in range(n_rows)]
+    return "\n".join(rows) + draw(st.sampled_from(["", "\n"]))
+
+
+schemathesis.openapi.format(MAP_FORMAT, _maps())
+
+
+def _is_map(text: object) -> bool:
+    """The check the map-text format names (:mod:`rewardlab.envs.layout`)."""
+    try:
+        parse_layout(str(text), min_side=WEB_MIN_SIDE, max_side=WEB_MAX_SIDE)
+    except LayoutError:
+        return False
+    return True
+
+
+def _decaying_epsilon_ends_below_its_start(body: dict[str, object]) -> bool:
+    # The one rule JSON Schema cannot state, a comparison of two fields (TrainIn says it in
+    # words): a decaying ε ends at or below where it starts.
+    if body.get("schedule") not in ("linear", "exponential"):
+        return True
+    floor, start = body.get("epsilon_min", 0.01), body.get("epsilon", 0.1)
+    return not (isinstance(floor, float | int) and isinstance(start, float | int)) or floor <= start
+
+
+@schema.hook("filter_case")
+def _valid_means_valid(context: HookContext, case: Case) -> bool:
+    # Schemathesis' coverage phase drops a custom format when it cannot meet a length bound
+    # with it ("AAA" as map text), and no JSON Schema keyword compares two fields: a case it
+    # calls valid that breaks either is not valid data, so it is not sent as such.
+    if case.meta is None or not case.meta.generation.mode.is_positive:
+        return True
+    if not isinstance(case.body, dict):
+        return True
+    text = case.body.get("text")
+    if text is not None and not _is_map(text):
+        return False
+    return case.operation.label != "POST /api/train" or _decaying_epsilon_ends_below_its_start(
+        case.body
+    )
+
+
+def test_maps_drawn_for_the_format_are_valid() -> None:
+    @given(_maps())
+    @settings(max_examples=50, deadline=None)
+    def check(text: str) -> None:
+        assert _is_map(text)
+
+    check()
 
 
 @schema.parametrize()
@@ -50,7 +118,19 @@ MAP_RULES = {"POST /api/maps/compile", "POST /api/solve", "POST /api/train", "PO
     suppress_health_check=[HealthCheck.too_slow],
 )
 def test_every_operation_keeps_its_schema(case: Case) -> None:
-    if case.operation.label in MAP_RULES:
-        case.call_and_validate(excluded_checks=[positive_data_acceptance])
+    # Every default check on every operation, positive-data acceptance included: a request
+    # the schema calls valid is accepted, with one exception below.
+    response = case.call()
+    if _values_never_settle(case, response):
+        case.validate_response(response, excluded_checks=[positive_data_acceptance])
     else:
-        case.call_and_validate()
+        case.validate_response(response)
+
+
+def _values_never_settle(case: Case, response: Response) -> bool:
+    # Whether value iteration converges depends on the world asked for (γ near 1 where
+    # wandering costs nothing), which no schema can tell from the request; the refusal
+    # still names gamma and carries the error schema, which the other checks hold it to.
+    if case.operation.label != "POST /api/solve" or response.status_code != 422:
+        return False
+    return bool(response.json()["field"] == "gamma" and "did not converge" in response.text)

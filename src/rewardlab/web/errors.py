@@ -22,7 +22,7 @@ from rewardlab.agents.learners import ALGORITHMS
 from rewardlab.errors import RewardLabError
 from rewardlab.limits import MAX_BODY_BYTES
 from rewardlab.web.fields import FIELDS
-from rewardlab.web.schemas import DANGER_MODES, ErrorOut
+from rewardlab.web.schemas import DANGER_MODES, MAP_NAMES, ErrorOut
 
 _ALLOW = {
     "Allow": {
@@ -82,6 +82,7 @@ FIELD_RULES: dict[str, tuple[str, str]] = {
     "algo": ("The algorithm", _one_of(ALGORITHMS)),
     "schedule": ("The exploration schedule", _one_of(SCHEDULES)),
     "danger": ("The danger rule", _one_of(DANGER_MODES)),
+    "map": ("The map", _one_of(MAP_NAMES)),
 }
 """Per request field: how the page names it, and what it accepts (the schemas' limits)."""
 _REWARD_DANGER = ("The reward for entering danger", FIELDS["reward"].words())

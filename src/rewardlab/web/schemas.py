@@ -15,30 +15,39 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSche
 
 from rewardlab.agents.config import SCHEDULES
 from rewardlab.agents.learners import ALGORITHMS
+from rewardlab.envs.gridworld import GridWorld
+from rewardlab.envs.layout import CELL_MEANINGS
+from rewardlab.envs.maps import LINE_MAPS, load_map, map_names
 from rewardlab.envs.rewards import DangerMode
 from rewardlab.lessons.quiz import QUESTIONS
 from rewardlab.limits import (
     DEFAULT_MAX_STEPS,
     DEFAULT_TRACE,
-    MAP_NAME_LENGTH,
+    FULL_RUN_MAX_STEPS,
+    LONG_EPISODES_MAX_RUN,
     MAX_ANSWERS,
     MAX_MAP_TEXT,
     NAME_LENGTH,
+    WEB_MAX_SIDE,
+    WEB_MIN_SIDE,
 )
 from rewardlab.web.fields import FIELDS
 
 DANGER_MODES: tuple[str, ...] = tuple(mode.value for mode in DangerMode)
+MAP_NAMES: tuple[str, ...] = tuple(map_names())
 
 if TYPE_CHECKING:
     # A Literal built from a table is not a type a checker can read; to it these are names.
     Algorithm = str
     Schedule = str
     DangerChoice = str
+    MapName = str
 else:
     # Literal[("a", "b")] is Literal["a", "b"]: the OpenAPI schema shows each as an enum.
     Algorithm = Literal[ALGORITHMS]
     Schedule = Literal[SCHEDULES]
     DangerChoice = Literal[DANGER_MODES]
+    MapName = Literal[MAP_NAMES]
 
 
 def _whole(value: object) -> object:
@@ -62,6 +71,56 @@ MaxSteps = Annotated[int, FIELDS["max_steps"].field(), _AS_WHOLE]
 """An episode's time limit in moves."""
 Gamma = Annotated[float, FIELDS["gamma"].field()]
 
+MAP_FORMAT = "rewardlab-map"
+"""The JSON Schema ``format`` of designed map text: a rule too rich for a pattern."""
+_CELLS = ", ".join(f"{char} {meaning}" for char, meaning in CELL_MEANINGS.items())
+MAP_TEXT_RULES = (
+    f"Map text (format `{MAP_FORMAT}`): one line per row, {WEB_MIN_SIDE} to {WEB_MAX_SIDE} rows "
+    f"of the same number ({WEB_MIN_SIDE} to {WEB_MAX_SIDE}) of cells: {_CELLS}; spaces between "
+    "cells are ignored. Exactly one S, and at least one goal that S reaches around the walls."
+)
+MapText = Annotated[
+    str,
+    Field(min_length=1, max_length=MAX_MAP_TEXT, json_schema_extra={"format": MAP_FORMAT}),
+]
+"""Designed map text; the schema names its rules by ``format``, :mod:`rewardlab.envs.layout`
+checks them."""
+
+_LINE_RULES: dict[str, Any] = {
+    # The 1-D line has no danger rule and never slips.
+    "if": {
+        "properties": {"map": {"enum": list(LINE_MAPS)}, "text": {"type": "null"}},
+        "required": ["map"],
+    },
+    "then": {"properties": {"danger": {"type": "null"}, "slip": {"type": "null"}}},
+}
+"""What a world request's fields must be together (the library refuses the rest)."""
+
+
+def _default_moves_at_most(moves: int) -> list[dict[str, Any]]:
+    """The ways a request leaves max_steps out and gets a time limit of at most ``moves``."""
+    unset = {"max_steps": {"type": "null"}}
+    maps = [name for name in MAP_NAMES if load_map(name).max_steps <= moves]
+    ways: list[dict[str, Any]] = [
+        {"properties": {**unset, "text": {"type": "null"}, "map": {"enum": maps}}}
+    ]
+    if GridWorld.from_text("S G").max_steps <= moves:  # a designed map's own time limit
+        ways.append({"properties": {**unset, "text": {"type": "string"}}, "required": ["text"]})
+    return ways
+
+
+_BUDGET: dict[str, Any] = {
+    "anyOf": [
+        {"properties": {"episodes": {"maximum": LONG_EPISODES_MAX_RUN}}},
+        {
+            "properties": {"max_steps": {"type": "integer", "maximum": FULL_RUN_MAX_STEPS}},
+            "required": ["max_steps"],
+        },
+        *_default_moves_at_most(FULL_RUN_MAX_STEPS),
+    ]
+}
+"""More than LONG_EPISODES_MAX_RUN episodes need a time limit of at most FULL_RUN_MAX_STEPS."""
+
 
 class _Strict(BaseModel):
     # Strict, so that a field takes only the JSON type its schema names: true is not 1 and
@@ -80,12 +139,15 @@ class RewardsIn(_Strict):
 
 
 class WorldIn(_Strict):
-    """Which world to use: a built-in map by name, or designed map text, plus its rules."""
+    """Which world to use: a built-in map by name, or designed map text, plus its rules.
 
-    map: str = Field("chapter", max_length=MAP_NAME_LENGTH, description="A built-in map name.")
-    text: str | None = Field(
-        None, max_length=MAX_MAP_TEXT, description="Designed map text; overrides `map`."
-    )
+    A line map takes no danger rule and no slip.
+    """
+
+    model_config = ConfigDict(json_schema_extra={"allOf": [_LINE_RULES]})
+
+    map: MapName = Field("chapter", description="A built-in map name.")
+    text: MapText | None = Field(None, description=f"{MAP_TEXT_RULES} Overrides `map`.")
     rewards: RewardsIn | None = None
     danger: DangerChoice | None = None
     slip: Slip | None = None
@@ -95,7 +157,7 @@ class WorldIn(_Strict):
 class CompileIn(_Strict):
     """Designed map text and its rules, to be turned into the page's tables."""
 
-    text: str = Field(..., max_length=MAX_MAP_TEXT)
+    text: MapText = Field(..., description=MAP_TEXT_RULES)
     rewards: RewardsIn = Field(default_factory=RewardsIn)
     danger: DangerChoice = "continue"
     slip: Slip = 0.0
@@ -174,7 +236,15 @@ class SolveOut(BaseModel):
 
 
 class TrainIn(WorldIn):
-    """A training run (chapter 8.8 and the mini project)."""
+    """A training run (chapter 8.8 and the mini project).
+
+    More than LONG_EPISODES_MAX_RUN episodes need a time limit of at most FULL_RUN_MAX_STEPS
+    moves (``rewardlab.limits``). A decaying ε (``linear``, ``exponential``) needs
+    ``epsilon_min`` at most ``epsilon``: a rule between two numbers, which JSON Schema cannot
+    state.
+    """
+
+    model_config = ConfigDict(json_schema_extra={"allOf": [_LINE_RULES, _BUDGET]})
 
     algo: Algorithm = "q_learning"
     episodes: Annotated[int, FIELDS["episodes"].field(), _AS_WHOLE] = 500
@@ -360,7 +430,7 @@ class DesignIn(_Strict):
     """A design to save: map text, its reward table and its rules (left out: defaults)."""
 
     name: str = Field(..., min_length=1, max_length=NAME_LENGTH)
-    text: str = Field(..., max_length=MAX_MAP_TEXT)
+    text: MapText = Field(..., description=MAP_TEXT_RULES)
     rewards: RewardsIn = Field(default_factory=RewardsIn)
     danger: DangerChoice | None = None
     slip: Slip | None = None

@@ -8,6 +8,7 @@ from fastapi import APIRouter, HTTPException
 from starlette.convertors import StringConvertor, register_url_convertor
 
 from rewardlab.envs.maps import map_names
+from rewardlab.errors import ConvergenceError
 from rewardlab.planning import value_iteration
 from rewardlab.web import worlds
 from rewardlab.web.errors import refusals
@@ -53,5 +54,13 @@ def get_map(name: str) -> dict[str, Any]:
 
 @router.post("/solve", response_model=SolveOut, responses=refusals(400, 422))
 def solve(spec: SolveIn) -> dict[str, Any]:
-    """Value iteration: exact values, Q-values, the optimal policy and its walk."""
-    return value_iteration(worlds.world_from(spec), gamma=spec.gamma).to_dict()
+    """Value iteration: exact values, Q-values, the optimal policy and its walk.
+
+    Refused (422, field ``gamma``) when the values never settle: with γ at or near 1 on a
+    world where wandering costs nothing, which no schema can tell from the request.
+    """
+    world = worlds.world_from(spec)
+    try:
+        return value_iteration(world, gamma=spec.gamma).to_dict()
+    except ConvergenceError as error:
+        raise ConvergenceError(str(error), field="gamma") from None

@@ -8,12 +8,29 @@ from fastapi import APIRouter
 
 from rewardlab.errors import ConfigError
 from rewardlab.jsonable import jsonable
-from rewardlab.limits import MAX_ENV_STEPS
+from rewardlab.limits import FULL_RUN_MAX_STEPS, LONG_EPISODES_MAX_RUN, MAX_ENV_STEPS
 from rewardlab.web import worlds
 from rewardlab.web.errors import refusals
 from rewardlab.web.schemas import TrainIn, TrainOut
 
 router = APIRouter(prefix="/api", tags=["train"])
+
+
+def _check_budget(episodes: int, max_steps: int) -> None:
+    """Refuse a run that could take more than MAX_ENV_STEPS environment steps.
+
+    The rule is two limits rather than their product, so that the request's JSON Schema
+    can state it (``TrainIn``) and a client can tell a run it may ask for.
+    """
+    if episodes > LONG_EPISODES_MAX_RUN and max_steps > FULL_RUN_MAX_STEPS:
+        raise ConfigError(
+            f"{episodes} episodes with a time limit of {max_steps} moves could run "
+            f"{episodes * max_steps:,} environment steps; more than {LONG_EPISODES_MAX_RUN} "
+            f"episodes need a time limit of at most {FULL_RUN_MAX_STEPS} moves, so that no "
+            f"request runs more than {MAX_ENV_STEPS:,}: lower episodes to "
+            f"{LONG_EPISODES_MAX_RUN} or max_steps to {FULL_RUN_MAX_STEPS}",
+            field="episodes",
+        )
 
 
 @router.post("/train", response_model=TrainOut, responses=refusals(400, 422))
@@ -22,14 +39,7 @@ def train(spec: TrainIn) -> dict[str, Any]:
     import rewardlab
 
     world = worlds.world_from(spec)
-    budget = spec.episodes * world.max_steps
-    if budget > MAX_ENV_STEPS:
-        raise ConfigError(
-            f"episodes × max_steps = {spec.episodes} × {world.max_steps} = {budget:,} "
-            f"environment steps, more than the {MAX_ENV_STEPS:,} one request may run; "
-            f"lower episodes to {MAX_ENV_STEPS // world.max_steps} or lower max_steps",
-            field="episodes",
-        )
+    _check_budget(spec.episodes, world.max_steps)
     result = rewardlab.train(
         world,
         algo=spec.algo,
