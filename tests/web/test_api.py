@@ -460,6 +460,23 @@ def test_a_map_of_one_row_is_refused_in_words(client: TestClient) -> None:
     )
 
 
+def test_empty_map_text_is_refused_in_words(client: TestClient) -> None:
+    response = client.post("/api/maps/compile", json={"text": ""})
+    assert response.status_code == 422 and response.json()["field"] == "text"
+    assert response.json()["message"] == (
+        f"The map text is empty: enter 1 to {limits.MAX_MAP_TEXT} characters, one line per row "
+        "like 'S . . G'."
+    )
+
+
+def test_a_solve_whose_values_never_settle_names_gamma(client: TestClient) -> None:
+    # γ = 1 and a reward for every move: wandering pays without end.
+    body = {"map": "line", "gamma": 1.0, "rewards": {"step": 1.0}}
+    response = client.post("/api/solve", json=body)
+    assert response.status_code == 422 and response.json()["field"] == "gamma"
+    assert "did not converge" in response.json()["message"]
+
+
 def test_meta_serves_the_librarys_limits(client: TestClient) -> None:
     served = client.get("/api/meta").json()["limits"]
     constants = served["constants"]

@@ -20,7 +20,7 @@ from starlette.exceptions import HTTPException
 from rewardlab.agents.config import SCHEDULES
 from rewardlab.agents.learners import ALGORITHMS
 from rewardlab.errors import RewardLabError
-from rewardlab.limits import MAX_BODY_BYTES
+from rewardlab.limits import MAX_BODY_BYTES, MAX_MAP_TEXT
 from rewardlab.web.fields import FIELDS
 from rewardlab.web.schemas import DANGER_MODES, MAP_NAMES, ErrorOut
 
@@ -83,6 +83,7 @@ FIELD_RULES: dict[str, tuple[str, str]] = {
     "schedule": ("The exploration schedule", _one_of(SCHEDULES)),
     "danger": ("The danger rule", _one_of(DANGER_MODES)),
     "map": ("The map", _one_of(MAP_NAMES)),
+    "text": ("The map text", f"1 to {MAX_MAP_TEXT} characters, one line per row like 'S . . G'"),
 }
 """Per request field: how the page names it, and what it accepts (the schemas' limits)."""
 _REWARD_DANGER = ("The reward for entering danger", FIELDS["reward"].words())
