@@ -15,6 +15,11 @@ MAX_EPISODES = 5_000
 """Episodes one training request may run."""
 MAX_ENV_STEPS = 500_000
 """Episodes × step cap one training request may run."""
+MAX_SEEDS_WEB = 8
+"""Seeds one request may train side by side (``POST /api/train/seeds``): the page draws their
+mean and spread; seeds × episodes × step cap still stays within ``MAX_ENV_STEPS``."""
+MAX_COMPARED_RUNS = 8
+"""Runs the page keeps overlaid on its learning-curve chart at once."""
 MAX_TRACE = 200
 """Single updates a training request may record for stepping through."""
 DEFAULT_TRACE = 50

@@ -47,3 +47,34 @@ def test_numba_learns_frozenlake_8x8() -> None:
     env = gym.make("FrozenLake-v1", map_name="8x8", is_slippery=False)
     result = train(env, episodes=3000, gamma=0.99, seed=0, backend="numba")
     assert result.optimal
+
+
+@pytest.mark.parametrize("algo", ALGOS)
+@pytest.mark.parametrize("schedule", ["constant", "linear"])
+def test_a_trace_started_later_changes_nothing_else(algo: str, schedule: str) -> None:
+    """``trace_from`` only moves where recording starts: same bytes, on both engines."""
+    env = load_map("chapter").replace(slip=0.2)
+    plain = train(env, algo=algo, schedule=schedule, episodes=60, seed=5, trace=4)
+    later = [
+        train(
+            env,
+            algo=algo,
+            schedule=schedule,
+            episodes=60,
+            seed=5,
+            trace=30,
+            trace_from=41,
+            backend=backend,
+        )
+        for backend in ("python", "numba")
+    ]
+    assert _fields(later[0]) == _fields(later[1])
+    assert _fields(later[0])[0] == _fields(plain)[0]
+    assert later[0].trace[0]["episode"] == 41 and later[0].trace[0]["step"] == 0
+    assert later[0].trace_q is not None
+    assert later[0].trace_q.tobytes() == later[1].trace_q.tobytes()
+    if algo != "double_q":  # one table: the trace replays exactly from the table it starts at
+        q = later[0].trace_q.copy()
+        for update in later[0].trace:
+            assert q[update["state"], update["action"]] == update["old_q"]
+            q[update["state"], update["action"]] = update["new_q"]

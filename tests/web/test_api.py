@@ -458,6 +458,8 @@ def test_meta_serves_the_librarys_limits(client: TestClient) -> None:
         "temperature": (0, limits.MAX_TEMPERATURE, True, False),
         "slip": (0, limits.SLIP_BELOW, False, True),
         "reward": (-limits.REWARD_BOUND, limits.REWARD_BOUND, False, False),
+        "seeds": (2, limits.MAX_SEEDS_WEB, False, False),
+        "trace_from": (0, limits.MAX_EPISODES - 1, False, False),
     }
     assert served["fields"]["max_steps"]["words"] == "a whole number of moves from 1 to 1000"
 
@@ -474,7 +476,11 @@ def _bounds(schema: dict[str, Any]) -> tuple[str, float, float, bool, bool]:
 def test_the_limits_served_are_the_limits_the_schemas_enforce(client: TestClient) -> None:
     served = client.get("/api/meta").json()["limits"]["fields"]
     schemas = client.get("/openapi.json").json()["components"]["schemas"]
-    train = schemas["TrainIn"]["properties"]
+    train = {
+        **schemas["TrainIn"]["properties"],
+        **schemas["TrainSeedsIn"]["properties"],
+        **schemas["TraceIn"]["properties"],
+    }
     # Sides bound the map text's rows and columns, which no schema can state.
     enforced = {name: train[name] for name in served if name not in ("side", "reward")}
     enforced["reward"] = schemas["RewardsIn"]["properties"]["goal"]
@@ -541,3 +547,40 @@ def test_solving_answers_the_plans_one_json_form(client: TestClient) -> None:
     body = client.post("/api/solve", json={"map": "maze", "gamma": 0.95}).json()
     assert body == value_iteration(load_map("maze"), gamma=0.95).to_dict()
     assert body["path"] == body["rollout"]["path"] and body["rollout"]["reached_goal"]
+
+
+def test_several_seeds_are_the_same_run_for_each_seed(client: TestClient) -> None:
+    settings = {"map": "chapter", "episodes": 30, "seed": 4, "epsilon": 0.2}
+    body = client.post("/api/train/seeds", json={**settings, "seeds": 3}).json()
+    assert [run["seed"] for run in body["runs"]] == [4, 5, 6]
+    for run in body["runs"]:
+        alone = rewardlab.train(load_map("chapter"), episodes=30, seed=run["seed"], epsilon=0.2)
+        assert run["returns"] == alone.returns.tolist()
+        assert run["path_return"] == alone.path.total_reward
+
+
+def test_several_seeds_share_one_requests_step_budget(client: TestClient) -> None:
+    # The cliff's 1000-move time limit: 3 × 200 × 1000 steps is over the budget.
+    refused = client.post("/api/train/seeds", json={"map": "cliff", "episodes": 200, "seeds": 3})
+    assert refused.status_code == 422 and refused.json()["field"] == "episodes"
+    assert refused.json()["message"].startswith(
+        "3 seeds × episodes × max_steps = 3 × 200 × 1000 = 600,000 environment steps"
+    )
+    too_many = client.post("/api/train/seeds", json={"seeds": limits.MAX_SEEDS_WEB + 1})
+    assert too_many.status_code == 422 and too_many.json()["field"] == "seeds"
+
+
+def test_a_trace_can_start_at_any_episode_of_the_same_run(client: TestClient) -> None:
+    settings = {"map": "chapter", "episodes": 50, "seed": 2, "trace": 20}
+    whole = client.post("/api/train", json=settings).json()
+    late = client.post("/api/train/trace", json={**settings, "trace_from": 49}).json()
+    assert late["trace_from"] == 49 and late["trace"][0]["episode"] == 49
+    q = late["trace_q"]
+    for update in late["trace"]:
+        assert q[update["state"]][update["action"]] == update["old_q"]
+        q[update["state"]][update["action"]] = update["new_q"]
+    # The last episode's updates end on the run's own learned table.
+    if late["trace"][-1]["terminated"] and len(late["trace"]) < 20:
+        assert q == whole["q"]
+    refused = client.post("/api/train/trace", json={**settings, "trace_from": 50})
+    assert refused.status_code == 422 and refused.json()["field"] == "trace_from"

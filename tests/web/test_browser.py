@@ -70,22 +70,22 @@ def test_moves_pay_the_chapter_rewards_and_add_labelled_bars(lab: Page) -> None:
     expect(lab.get_by_test_id("grid")).to_contain_text("🤖")
     assert readout(lab) == ("0", "0", "Start moving the robot.")
     lab.get_by_test_id("move-right").click()
-    assert readout(lab) == ("-1", "-1", "moved right: -1")
+    assert readout(lab) == ("−1", "−1", "moved right: −1")
     lab.get_by_test_id("move-up").click()  # the top edge
-    assert readout(lab) == ("-5", "-6", "hit the wall: -5")
+    assert readout(lab) == ("−5", "−6", "hit the wall: −5")
     lab.get_by_test_id("move-right").click()
     lab.get_by_test_id("move-down").click()  # into the danger at row 2, column 3
-    assert readout(lab) == ("-10", "-17", "entered danger: -10")
+    assert readout(lab) == ("−10", "−17", "entered danger: −10")
     bar_list = lab.get_by_test_id("reward-bar")
     expect(bar_list).to_have_count(4)
     assert [re.sub(r"\s+", " ", text).split(" ")[0] for text in bars(lab)] == [
-        "-1",
-        "-5",
-        "-1",
-        "-10",
+        "−1",
+        "−5",
+        "−1",
+        "−10",
     ]
     assert "negative" in (bar_list.nth(1).get_attribute("class") or "")
-    expect(bar_list.nth(1)).to_have_attribute("aria-label", "Move 2, up, wall: reward -5")
+    expect(bar_list.nth(1)).to_have_attribute("aria-label", "Move 2, up, wall: reward −5")
 
 
 def test_the_goal_ends_play_until_reset(lab: Page) -> None:
@@ -97,16 +97,16 @@ def test_the_goal_ends_play_until_reset(lab: Page) -> None:
     expect(lab.get_by_test_id("reward-bar").last).to_have_class(re.compile("positive"))
     lab.get_by_test_id("move-left").click()
     lab.get_by_test_id("move-left").click()
-    # The summary stays; the reminder is added once, not once per key press.
-    assert readout(lab)[2] == (
-        "reached the goal: +10. Total +3 in 8 moves. Press Reset to play again. "
-        "The episode is over: press Reset to start again."
+    # The summary already says what to do: it stays as it was, and the Reset button is nudged.
+    assert (
+        readout(lab)[2] == "reached the goal: +10. Total +3 in 8 moves. Press Reset to play again."
     )
+    expect(lab.get_by_test_id("reset")).to_have_class(re.compile("nudge"))
     expect(lab.get_by_test_id("reward-bar")).to_have_count(8)
     lab.get_by_test_id("reset").click()
     assert readout(lab) == ("0", "0", "Start moving the robot.")
     expect(lab.get_by_test_id("reward-bar")).to_have_count(0)
-    expect(lab.locator("[data-testid=grid] td.robot")).to_have_attribute("data-state", "0")
+    expect(lab.locator("[data-testid=grid] .cell.robot")).to_have_attribute("data-state", "0")
 
 
 def test_arrow_keys_move_the_robot(lab: Page) -> None:
@@ -115,18 +115,18 @@ def test_arrow_keys_move_the_robot(lab: Page) -> None:
     lab.keyboard.press("ArrowDown")
     lab.keyboard.press("ArrowUp")
     lab.keyboard.press("ArrowUp")
-    assert readout(lab) == ("-5", "-8", "hit the wall: -5")
+    assert readout(lab) == ("−5", "−8", "hit the wall: −5")
     expect(lab.get_by_test_id("reward-bar")).to_have_count(4)
-    expect(lab.locator("[data-testid=grid] td.robot")).to_have_attribute("data-state", "1")
+    expect(lab.locator("[data-testid=grid] .cell.robot")).to_have_attribute("data-state", "1")
 
 
 def test_the_map_picker_loads_another_map(lab: Page) -> None:
     lab.get_by_test_id("map-picker").select_option("classroom")
-    expect(lab.locator("[data-testid=grid] tr")).to_have_count(6)
-    expect(lab.locator("[data-testid=grid] td.kind-wall").first).to_contain_text("wall")
+    expect(lab.locator("[data-testid=grid] [role=row]")).to_have_count(6)
+    expect(lab.locator("[data-testid=grid] .cell.kind-wall").first).to_contain_text("wall")
     lab.get_by_test_id("move-right").click()
     lab.get_by_test_id("move-down").click()  # onto a desk: a wall
-    assert readout(lab) == ("-5", "-6", "hit the wall: -5")
+    assert readout(lab) == ("−5", "−6", "hit the wall: −5")
 
 
 def test_the_designer_shows_validation_errors_in_place(lab: Page) -> None:
@@ -196,16 +196,23 @@ def test_a_training_run_is_shown(lab: Page) -> None:
     trainer.get_by_label(EPISODES).fill("300")
     lab.get_by_test_id("train-run").click()
     expect(lab.get_by_test_id("train-status")).to_contain_text("reached the goal in 8 steps")
-    expect(lab.get_by_test_id("learning-curve").locator("svg path")).to_have_count(2)
+    curve = lab.get_by_test_id("learning-curve")
+    expect(curve.get_by_test_id("curve")).to_have_count(1)
+    expect(curve.locator("path.raw")).to_have_count(1)
     expect(lab.get_by_test_id("q-table").locator("tbody tr")).to_have_count(25)
-    expect(lab.get_by_test_id("policy-grid").locator("td .arrow")).to_have_count(24)
+    # Every cell but the goal has at least one best-move arrow.
+    arrows = lab.get_by_test_id("policy-grid").locator(".gv-arrow")
+    assert len(set(arrows.evaluate_all("a => a.map((x) => x.dataset.state)"))) == 24
     lab.get_by_test_id("trace-next").click()
     expect(lab.get_by_test_id("trace")).to_contain_text(f"Update 2 of {DEFAULT_TRACE}")
     formula = lab.get_by_test_id("trace").locator("[data-testid=trace-formula]")
-    expect(formula).to_have_text(re.compile(r"^Q\(s,a\) ← -?[\d.]+ \+ 0\.1 × \(.*\) = -?[\d.]+$"))
+    expect(formula).to_have_text(
+        re.compile(r"^Q\(s,a\) ← −?\d+\.\d\d \+ 0\.1 × \(.*\) = −?\d+\.\d\d$")
+    )
     lab.get_by_test_id("train-animate").click()
-    expect(lab.locator("#train-path")).to_contain_text(
-        "Step 8 of 8: reached the goal", timeout=5000
+    expect(lab.locator("#train-path")).to_have_text(
+        "Step 8 of 8 · return so far +3: reached the goal in 8 steps (total reward +3).",
+        timeout=5000,
     )
     expect(lab.get_by_test_id("train-compare")).to_contain_text("Trained robot: +3 in 8 moves")
 
@@ -293,11 +300,21 @@ def test_tied_best_moves_are_marked_in_the_policy_grid(lab: Page) -> None:
     lab.get_by_test_id("train-run").click()
     grid = lab.get_by_test_id("policy-grid")
     # After one episode the far corner has never been tried: all four moves tie at 0, and
-    # the cell shows every arrow the map's tables give (up, right, down, left).
-    corner = grid.locator("td[data-state='23']")
-    expect(corner.locator(".arrow.tie")).to_have_text("=↑→↓←")
-    expect(corner).to_contain_text("best moves tie: up or right or down or left")
-    expect(grid.locator("caption")).to_contain_text("“=” with several arrows: a tie")
+    # the cell shows an arrow for each (up, right, down, left), in the tie colour.
+    corner = grid.locator(".gv-arrow.tie[data-state='23']")
+    expect(corner).to_have_count(4)
+    assert corner.evaluate_all("a => a.map((x) => x.dataset.move)") == [
+        "up",
+        "right",
+        "down",
+        "left",
+    ]
+    expect(grid.locator(".cell[data-state='23']")).to_contain_text(
+        "best moves tie: up or right or down or left"
+    )
+    expect(lab.locator("#train-learned .legend")).to_contain_text(
+        "several arrows from one cell are a tie"
+    )
 
 
 def test_retraining_stops_the_path_animation(lab: Page) -> None:
@@ -305,14 +322,14 @@ def test_retraining_stops_the_path_animation(lab: Page) -> None:
     lab.get_by_test_id("train-run").click()
     expect(lab.get_by_test_id("train-status")).to_contain_text("Its learned path")
     lab.get_by_test_id("train-animate").click()
-    expect(lab.locator("#train-path")).to_have_text(re.compile(r"^Step [0-9] of 14$"))
+    expect(lab.locator("#train-path")).to_have_text(re.compile(r"^Step [0-9] of 14 · "))
     lab.locator("#train-map").select_option("line")
     lab.get_by_test_id("train-run").click()
-    expect(lab.get_by_test_id("policy-grid").locator("tr")).to_have_count(1)
+    expect(lab.get_by_test_id("policy-grid").locator("[role=row]")).to_have_count(1)
     lab.wait_for_timeout(1000)  # three ticks of the old timer, had it kept running
     expect(lab.locator("#train-path")).to_have_text("")
-    expect(lab.get_by_test_id("policy-grid").locator("tr")).to_have_count(1)
-    expect(lab.get_by_test_id("policy-grid").locator("td.robot")).to_have_attribute(
+    expect(lab.get_by_test_id("policy-grid").locator("[role=row]")).to_have_count(1)
+    expect(lab.get_by_test_id("policy-grid").locator(".cell.robot")).to_have_attribute(
         "data-state", "0"
     )
 
@@ -356,11 +373,11 @@ def test_a_played_design_can_be_picked_again(lab: Page) -> None:
     picker = lab.get_by_test_id("map-picker")
     expect(picker.locator("option:checked")).to_have_text("corridor (your design)")
     picker.select_option("chapter")
-    expect(lab.locator("[data-testid=grid] tr")).to_have_count(5)
+    expect(lab.locator("[data-testid=grid] [role=row]")).to_have_count(5)
     picker.select_option(label="corridor (your design)")
-    expect(lab.locator("[data-testid=grid] tr")).to_have_count(3)
+    expect(lab.locator("[data-testid=grid] [role=row]")).to_have_count(3)
     lab.get_by_test_id("move-right").click()
-    assert readout(lab) == ("-1", "-1", "moved right: -1")
+    assert readout(lab) == ("−1", "−1", "moved right: −1")
 
 
 def test_the_trainer_keeps_the_design_and_trains_on_its_current_state(lab: Page) -> None:
@@ -377,7 +394,7 @@ def test_the_trainer_keeps_the_design_and_trains_on_its_current_state(lab: Page)
     expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 3 × 4")
     lab.get_by_test_id("train-run").click()
     expect(lab.get_by_test_id("train-compare")).to_contain_text("Trained robot: +46 in 5 moves")
-    expect(lab.get_by_test_id("policy-grid").locator("tr")).to_have_count(3)
+    expect(lab.get_by_test_id("policy-grid").locator("[role=row]")).to_have_count(3)
 
 
 def test_copying_a_map_keeps_its_rules(lab: Page) -> None:
@@ -390,12 +407,12 @@ def test_copying_a_map_keeps_its_rules(lab: Page) -> None:
     expect(lab.get_by_test_id("design-status")).to_contain_text("Valid 4 × 12")
     designer.locator("#design-play").click()
     expect(lab.locator("#sim-rules")).to_have_text(
-        "Rewards: goal -1, normal move -1, wall or edge -1, danger -100 (then the robot goes "
+        "Rewards: goal −1, normal move −1, wall or edge −1, danger −100 (then the robot goes "
         "back to the start). Time limit: 1000 moves, then the episode stops."
     )
     lab.get_by_test_id("move-right").click()  # off the cliff
-    assert readout(lab) == ("-100", "-100", "entered danger: -100")
-    expect(lab.locator("[data-testid=grid] td.robot")).to_have_attribute("data-state", "36")
+    assert readout(lab) == ("−100", "−100", "entered danger: −100")
+    expect(lab.locator("[data-testid=grid] .cell.robot")).to_have_attribute("data-state", "36")
 
     designer.locator("#design-from").select_option("slippery")
     designer.locator("#design-copy").click()
@@ -479,7 +496,16 @@ LIMITED_INPUTS = {
     "#design-rewards [name=small_goal]": "reward",
     **{
         f"#train-form [name={name}]": name
-        for name in ("alpha", "gamma", "epsilon", "epsilon_min", "temperature", "episodes", "seed")
+        for name in (
+            "alpha",
+            "gamma",
+            "epsilon",
+            "epsilon_min",
+            "temperature",
+            "episodes",
+            "seed",
+            "seeds",
+        )
     },
 }
 
@@ -553,8 +579,8 @@ def test_a_phone_keeps_its_place_and_fits_the_cliff(lab: Page) -> None:
     graph = lab.get_by_test_id("reward-graph")
     assert graph.evaluate("g => g.scrollLeft + g.clientWidth >= g.scrollWidth - 1")
     lab.get_by_test_id("map-picker").select_option("cliff")
-    expect(lab.locator("[data-testid=grid] tr")).to_have_count(4)
-    goal = lab.locator("[data-testid=grid] td.kind-goal")
+    expect(lab.locator("[data-testid=grid] [role=row]")).to_have_count(4)
+    goal = lab.locator("[data-testid=grid] .cell.kind-goal")
     box = goal.bounding_box()
     assert box is not None and box["x"] + box["width"] <= 390
     assert lab.evaluate("document.documentElement.scrollWidth") <= 390

@@ -37,10 +37,18 @@ def _clean_up() -> Iterator[None]:
 # Operations whose schema-valid bodies can still be refused with 422, by rules JSON Schema
 # cannot state: designed map text must have one S, a reachable G and rectangular rows (any
 # string fits the schema); danger and slip do not apply to the 1-D map; and episodes ×
-# max_steps must stay within 500,000 environment steps. For these, "schema-valid must be
+# max_steps (times the seeds) must stay within 500,000 environment steps, and a trace must
+# start at an episode of its run. For these, "schema-valid must be
 # accepted" does not hold by design, so that one check is off; every other check still runs,
 # and the 422 must still carry the error schema that names the field.
-MAP_RULES = {"POST /api/maps/compile", "POST /api/solve", "POST /api/train", "POST /api/designs"}
+MAP_RULES = {
+    "POST /api/maps/compile",
+    "POST /api/solve",
+    "POST /api/train",
+    "POST /api/train/seeds",
+    "POST /api/train/trace",
+    "POST /api/designs",
+}
 
 
 @schema.parametrize()

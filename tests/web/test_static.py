@@ -55,5 +55,11 @@ def test_the_html_leaves_every_bound_to_the_limits_it_is_served() -> None:
     html = (STATIC / "index.html").read_text(encoding="utf-8")
     assert re.findall(r"\s(min|max|maxlength)=", html) == []
     # Every input that has bounds names the limit the page fills in.
-    assert len(re.findall(r'data-limit="\w+"', html)) == 16
-    assert set(re.findall(r'data-range="(\w+)"', html)) == {"side", "slip", "max_steps", "episodes"}
+    assert len(re.findall(r'data-limit="\w+"', html)) == 17
+    assert set(re.findall(r'data-range="(\w+)"', html)) == {
+        "side",
+        "slip",
+        "max_steps",
+        "episodes",
+        "seeds",
+    }

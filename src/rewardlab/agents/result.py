@@ -60,6 +60,9 @@ class TrainResult:
     env_name: str = ""
     trace: list[dict[str, Any]] = field(default_factory=list)
     """The first recorded single updates, with their arithmetic."""
+    trace_q: NDArray[np.float64] | None = None
+    """The Q-table just before the first recorded update (``train(trace_from=…)``), so the
+    trace can be replayed from there; not part of :meth:`to_dict` or a run file."""
     world: Any = None
     """The rewardlab world trained on, when there was one (so a saved run can rebuild it)."""
 

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.exploration import epsilon_per_episode
@@ -70,9 +72,16 @@ def run_td(
     seed: int,
     backend: str = "auto",
     trace: int = 0,
+    trace_from: int = 0,
     progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
     """Train one of the TD learners of the learner table on ``mdp`` with the kernel.
+
+    ``trace`` updates are recorded from the first step of episode ``trace_from`` on; the
+    Q-table as it stood just before them is kept as ``trace_q``, so the updates can be
+    replayed from there. Episodes before ``trace_from`` run as a chunk of their own with the
+    trace already full, which records nothing and changes nothing else: a run split into
+    chunks is the same bytes (see below), whichever episode the trace starts at.
 
     ``seconds`` times the training loop only: the numba kernel is compiled (or loaded
     from numba's cache) before the clock starts. With ``progress``, the episodes run in
@@ -83,6 +92,13 @@ def run_td(
     engine = pick_backend(backend, mdp, config)
     rng = training_rng(seed)
     whole(trace, "trace", 0)
+    whole(trace_from, "trace_from", 0)
+    if trace_from >= max(1, config.episodes):
+        raise ConfigError(
+            f"trace_from must be an episode of the run, 0 to {config.episodes - 1}; "
+            f"got {trace_from}",
+            field="trace_from",
+        )
     world = world_arrays(mdp)
     cap = step_cap(config.max_steps, mdp.max_steps)
     settings = learner_settings(learner.kernel, config, cap)
@@ -105,17 +121,32 @@ def run_td(
     # Without anyone watching, one call runs everything; else about a hundred chunks.
     size = episodes if progress is None else max(1, -(-episodes // PROGRESS_CHUNKS))
     recorded, at = 0, kernel.RNG_BLOCK
+    n_states, n_actions = mdp.n_states, mdp.n_actions
+
+    def estimate() -> NDArray[np.float64]:
+        tables = np.array(run.q, dtype=np.float64).reshape(-1, n_states, n_actions)
+        # Double Q's estimate is the mean of its two tables (the third one is their sum).
+        mean: NDArray[np.float64] = (
+            tables[0] if learner.kernel != kernel.DOUBLE_Q else (tables[0] + tables[1]) / 2
+        )
+        return mean
+
+    # Chunk edges: every ``size`` episodes, and where the trace starts.
+    edges = [*sorted({*range(0, episodes, size), trace_from} - {episodes}), episodes]
+    trace_q = estimate() if trace_from == 0 else None
     started = time.perf_counter()
-    for first in range(0, episodes, size):
-        last = min(episodes, first + size)
-        recorded, at = td_kernel(world, settings, run, rng, at, first, last, recorded)
-        if progress is not None:
+    for first, last in itertools.pairwise(edges):
+        if first == trace_from:
+            trace_q = estimate()
+        # Before the trace's first episode the trace counts as full, so nothing is recorded.
+        already = recorded if first >= trace_from else len(run.trace_ints) // kernel.TRACE_INTS
+        done, at = td_kernel(world, settings, run, rng, at, first, last, already)
+        if first >= trace_from:
+            recorded = done
+        if progress is not None and (last % size == 0 or last == episodes):
             progress(last, episodes)
     seconds = time.perf_counter() - started
-    n_states, n_actions = mdp.n_states, mdp.n_actions
-    tables = np.asarray(run.q, dtype=np.float64).reshape(-1, n_states, n_actions)
-    # Double Q's estimate is the mean of its two tables (the third one is their sum).
-    q = tables[0] if learner.kernel != kernel.DOUBLE_Q else (tables[0] + tables[1]) / 2
+    q = estimate()
     return TrainResult(
         algo=learner.name,
         config=config,
@@ -131,6 +162,7 @@ def run_td(
         mdp=mdp,
         env_name=mdp.name,
         trace=_trace_records(mdp, run, int(recorded), config),
+        trace_q=trace_q,
     )
 
 

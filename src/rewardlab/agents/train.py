@@ -28,6 +28,7 @@ def train(
     q_init: float = 0.0,
     backend: str = "auto",
     trace: int = 0,
+    trace_from: int = 0,
     progress: Callable[[int, int], None] | None = None,
 ) -> TrainResult:
     """Train a tabular learner and return its Q-table, curves and verdicts.
@@ -44,6 +45,8 @@ def train(
         seed: the same seed gives a bit-identical result; no global random state is used.
         backend: ``auto`` (by job size), ``python`` or ``numba``.
         trace: record the first ``trace`` single updates with their arithmetic.
+        trace_from: start recording them at this episode (0-based) instead of the first;
+            the result's ``trace_q`` is the Q-table just before them. TD learners only.
         progress: called as ``progress(episodes_done, episodes)`` during training (for
             progress bars); the result is the same with or without it.
 
@@ -86,7 +89,14 @@ def train(
         from rewardlab.agents.runner import run_td
 
         result = run_td(
-            chosen, mdp, config, seed=seed, backend=backend, trace=trace, progress=progress
+            chosen,
+            mdp,
+            config,
+            seed=seed,
+            backend=backend,
+            trace=trace,
+            trace_from=trace_from,
+            progress=progress,
         )
     if world is None and hasattr(getattr(env, "unwrapped", None), "world"):
         world = env.unwrapped.world

@@ -16,6 +16,7 @@ from pydantic import Field
 from rewardlab.limits import (
     MAX_EPISODES,
     MAX_SEED,
+    MAX_SEEDS_WEB,
     MAX_STEPS_WEB,
     MAX_TEMPERATURE,
     MAX_TRACE,
@@ -82,7 +83,9 @@ _UNIT = Bound(0.0, 1.0)
 FIELDS: dict[str, Bound] = {
     "episodes": Bound(1, MAX_EPISODES, whole=True),
     "seed": Bound(0, MAX_SEED, whole=True),
+    "seeds": Bound(2, MAX_SEEDS_WEB, whole=True, unit="seeds"),
     "trace": Bound(0, MAX_TRACE, whole=True),
+    "trace_from": Bound(0, MAX_EPISODES - 1, whole=True),
     "max_steps": Bound(1, MAX_STEPS_WEB, whole=True, unit="moves"),
     "alpha": Bound(0.0, 1.0, low_exclusive=True),
     "gamma": _UNIT,

@@ -188,6 +188,39 @@ class TrainIn(WorldIn):
     trace: Annotated[int, FIELDS["trace"].field(), _AS_WHOLE] = DEFAULT_TRACE
 
 
+class TraceIn(TrainIn):
+    """A run's single updates from one episode on: the same run (same seed, same bytes)."""
+
+    trace_from: Annotated[int, FIELDS["trace_from"].field(), _AS_WHOLE] = 0
+    """The episode (0-based) whose first update the trace starts at; below ``episodes``."""
+
+
+class TrainSeedsIn(TrainIn):
+    """The same training run over several seeds, ``seed``, ``seed + 1``, …, for a mean ± band."""
+
+    seeds: Annotated[int, FIELDS["seeds"].field(), _AS_WHOLE] = 5
+
+
+class SeedRunOut(BaseModel):
+    """One seed's run, as much of it as a mean ± band needs."""
+
+    seed: int
+    returns: list[float]
+    success_rate: float
+    """Of the greedy policy's test runs, the share that reached the goal."""
+    path_return: float
+    """The greedy walk's total reward."""
+
+
+class TrainSeedsOut(BaseModel):
+    """Every seed's learning curve, in seed order."""
+
+    algo: str
+    episodes: int
+    runs: list[SeedRunOut]
+    seconds: float
+
+
 class ConfigOut(BaseModel):
     """The hyper-parameters a run used (:class:`rewardlab.agents.config.TDConfig`)."""
 
@@ -266,6 +299,16 @@ class TrainOut(BaseModel):
     success_rate: float
     optimal: bool | None
     trace: list[TraceStepOut]
+
+
+class TraceOut(BaseModel):
+    """The updates of a run from episode ``trace_from`` on, and the table they start from."""
+
+    trace_from: int
+    trace: list[TraceStepOut]
+    trace_q: list[list[float]] | None
+    """The Q-table just before the trace's first update, to replay the trace from (null for
+    a learner without single updates)."""
 
 
 class QuestionOut(BaseModel):

@@ -11,7 +11,14 @@ from rewardlab.jsonable import jsonable
 from rewardlab.limits import MAX_ENV_STEPS
 from rewardlab.web import worlds
 from rewardlab.web.errors import refusals
-from rewardlab.web.schemas import TrainIn, TrainOut
+from rewardlab.web.schemas import (
+    TraceIn,
+    TraceOut,
+    TrainIn,
+    TrainOut,
+    TrainSeedsIn,
+    TrainSeedsOut,
+)
 
 router = APIRouter(prefix="/api", tags=["train"])
 
@@ -22,26 +29,93 @@ def train(spec: TrainIn) -> dict[str, Any]:
     import rewardlab
 
     world = worlds.world_from(spec)
-    budget = spec.episodes * world.max_steps
-    if budget > MAX_ENV_STEPS:
+    _check_budget(spec.episodes, world.max_steps)
+    result = _run(rewardlab, world, spec, spec.seed, spec.trace)
+    payload: dict[str, Any] = jsonable(result.to_dict())
+    return payload
+
+
+@router.post("/train/trace", response_model=TraceOut, responses=refusals(400, 422))
+def train_trace(spec: TraceIn) -> dict[str, Any]:
+    """The same run's single updates from episode ``trace_from`` on (the update stepper)."""
+    import rewardlab
+
+    world = worlds.world_from(spec)
+    _check_budget(spec.episodes, world.max_steps)
+    if spec.trace_from >= spec.episodes:
         raise ConfigError(
-            f"episodes × max_steps = {spec.episodes} × {world.max_steps} = {budget:,} "
-            f"environment steps, more than the {MAX_ENV_STEPS:,} one request may run; "
-            f"lower episodes to {MAX_ENV_STEPS // world.max_steps} or lower max_steps",
-            field="episodes",
+            f"trace_from must be an episode of the run, 0 to {spec.episodes - 1}; "
+            f"got {spec.trace_from}",
+            field="trace_from",
         )
-    result = rewardlab.train(
+    result = _run(rewardlab, world, spec, spec.seed, spec.trace, spec.trace_from)
+    payload: dict[str, Any] = jsonable(
+        {
+            "trace_from": spec.trace_from,
+            "trace": result.trace,
+            "trace_q": None if result.trace_q is None else result.trace_q.tolist(),
+        }
+    )
+    return payload
+
+
+@router.post("/train/seeds", response_model=TrainSeedsOut, responses=refusals(400, 422))
+def train_seeds(spec: TrainSeedsIn) -> dict[str, Any]:
+    """The same run for ``seeds`` seeds from ``seed`` on: every seed's curve, for a mean ± band."""
+    import rewardlab
+
+    world = worlds.world_from(spec)
+    _check_budget(spec.episodes, world.max_steps, spec.seeds)
+    runs = []
+    seconds = 0.0
+    for seed in range(spec.seed, spec.seed + spec.seeds):
+        result = _run(rewardlab, world, spec, seed, 0)
+        seconds += result.seconds
+        summary = result.to_dict()
+        runs.append(
+            {
+                "seed": seed,
+                "returns": summary["returns"],
+                "success_rate": summary["evaluation"]["success_rate"],
+                "path_return": summary["rollout"]["total_reward"],
+            }
+        )
+    payload: dict[str, Any] = jsonable(
+        {"algo": spec.algo, "episodes": spec.episodes, "runs": runs, "seconds": seconds}
+    )
+    return payload
+
+
+def _check_budget(episodes: int, max_steps: int, seeds: int = 1) -> None:
+    """Refuse a request that could run more than ``MAX_ENV_STEPS`` environment steps."""
+    budget = seeds * episodes * max_steps
+    if budget <= MAX_ENV_STEPS:
+        return
+    times = f"{seeds} seeds × " if seeds > 1 else ""
+    product = f"{seeds} × " if seeds > 1 else ""
+    raise ConfigError(
+        f"{times}episodes × max_steps = {product}{episodes} × {max_steps} = {budget:,} "
+        f"environment steps, more than the {MAX_ENV_STEPS:,} one request may run; "
+        f"lower episodes to {MAX_ENV_STEPS // (seeds * max_steps)}"
+        f"{', use fewer seeds' if seeds > 1 else ''} or lower max_steps",
+        field="episodes",
+    )
+
+
+def _run(
+    rewardlab: Any, world: Any, spec: TrainIn, seed: int, trace: int, trace_from: int = 0
+) -> Any:
+    return rewardlab.train(
         world,
         algo=spec.algo,
         episodes=spec.episodes,
-        seed=spec.seed,
+        seed=seed,
         alpha=spec.alpha,
         gamma=spec.gamma,
         epsilon=spec.epsilon,
         schedule=spec.schedule,
         epsilon_min=spec.epsilon_min,
         temperature=spec.temperature,
-        trace=spec.trace,
+        trace=trace,
+        trace_from=trace_from,
     )
-    payload: dict[str, Any] = jsonable(result.to_dict())
-    return payload

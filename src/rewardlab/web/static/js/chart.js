@@ -1,10 +1,23 @@
-// A learning curve as inline SVG: every episode's return, and a moving average on top.
+// Learning curves as hand-drawn SVG: real axes with gridlines and episode ticks, several
+// runs overlaid (each a colour and a dash, named in a legend), a band for a run over several
+// seeds, a y-range that shows the learning (one terrible first episode is clipped and
+// marked, not allowed to squash the rest flat), a hover and keyboard read-out, and the final
+// average written at the end of the line.
+//
+// Why not a charting library: the page ships inside the Python wheel with no network and no
+// third-party files in git, and what it needs (clipping with markers, a seed band, a
+// read-out in the lab's own number format) is a few hundred lines of SVG.
+
+import { fixed, reward as formatReward } from "./format.js";
 
 const NS = "http://www.w3.org/2000/svg";
+/** Okabe–Ito colours (safe for colour-blind readers), each run also gets its own dash. */
+export const COLOURS = ["#0b5fa5", "#c4470a", "#0a7d5c", "#a0457d", "#8a6100", "#3d8ec9", "#222222", "#6b5bb5"];
+const DASHES = ["", "7 4", "2 3", "10 3 2 3", "4 4", "1 2", "12 4", "6 2 2 2"];
 
-function element(name, attributes, text) {
+function element(name, attributes = {}, text) {
   const node = document.createElementNS(NS, name);
-  for (const [key, value] of Object.entries(attributes)) node.setAttribute(key, value);
+  for (const [key, val] of Object.entries(attributes)) node.setAttribute(key, val);
   if (text !== undefined) node.textContent = text;
   return node;
 }
@@ -12,50 +25,240 @@ function element(name, attributes, text) {
 export function movingAverage(values, window) {
   const out = [];
   let sum = 0;
-  values.forEach((value, index) => {
-    sum += value;
+  values.forEach((val, index) => {
+    sum += val;
     if (index >= window) sum -= values[index - window];
     out.push(sum / Math.min(index + 1, window));
   });
   return out;
 }
 
-export function drawCurve(box, returns) {
-  const width = 560;
-  const height = 260;
-  const pad = { left: 52, right: 12, top: 14, bottom: 40 };
-  const window = Math.max(1, Math.round(returns.length / 25));
-  const smooth = movingAverage(returns, window);
-  const low = Math.min(...returns, 0);
-  const high = Math.max(...returns, 0);
-  const span = high - low || 1;
-  const x = (index) => pad.left + (index / Math.max(1, returns.length - 1)) * (width - pad.left - pad.right);
-  const y = (value) => pad.top + ((high - value) / span) * (height - pad.top - pad.bottom);
-  const first = smooth[Math.min(window, smooth.length) - 1];
-  const last = smooth[smooth.length - 1];
-  const svg = element("svg", {
-    viewBox: `0 0 ${width} ${height}`, role: "img", class: "curve",
-    "aria-label": `Learning curve over ${returns.length} episodes: the average return went from ${first.toFixed(1)} to ${last.toFixed(1)}.`,
+/** The smoothing window for `n` episodes: about 25 points of average across the run. */
+export function windowFor(n) {
+  return Math.max(1, Math.round(n / 25));
+}
+
+export function percentile(values, p) {
+  const sorted = [...values].sort((a, b) => a - b);
+  if (!sorted.length) return 0;
+  const at = (sorted.length - 1) * p;
+  const low = Math.floor(at);
+  return sorted[low] + (sorted[Math.min(low + 1, sorted.length - 1)] - sorted[low]) * (at - low);
+}
+
+/** About `count` round tick values covering [low, high]: 1, 2 or 5 times a power of ten. */
+export function niceTicks(low, high, count = 5) {
+  if (high <= low) return [low];
+  const raw = (high - low) / count;
+  const power = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 5, 10].map((m) => m * power).find((s) => s >= raw) ?? 10 * power;
+  const ticks = [];
+  for (let t = Math.ceil(low / step) * step; t <= high + step * 1e-9; t += step) ticks.push(Math.round(t / step) * step);
+  return ticks;
+}
+
+/** The series' curves: the raw returns (one run) or the seeds' mean and spread (several). */
+function prepare(series) {
+  return series.map((one) => {
+    if (one.returns) {
+      const window = windowFor(one.returns.length);
+      return { ...one, window, smooth: movingAverage(one.returns, window), n: one.returns.length };
+    }
+    return { ...one, smooth: one.mean, n: one.mean.length };
   });
-  svg.append(element("line", { x1: pad.left, x2: width - pad.right, y1: y(0), y2: y(0), class: "zero" }));
-  for (const value of [low, high]) {
-    svg.append(element("text", { x: pad.left - 6, y: y(value) + 4, "text-anchor": "end", class: "tick" }, value.toFixed(0)));
+}
+
+/**
+ * Draw `series` into `box`. Each entry: {id, label, colour index, returns} for one run, or
+ * {id, label, mean, low, high, window} for a run over several seeds. options.selected: the
+ * run whose every episode is drawn too; options.zoomed: clip to the learning (default);
+ * options.onZoom(zoomed): the "show all" toggle was pressed.
+ */
+export function drawChart(box, series, options = {}) {
+  const { selected = null, zoomed = true, onZoom = null } = options;
+  const curves = prepare(series);
+  const width = Math.max(280, Math.round(box.clientWidth || 560));
+  const phone = width < 480;
+  const height = phone ? 240 : 280;
+  const pad = { left: phone ? 46 : 56, right: phone ? 58 : 76, top: 14, bottom: 44 };
+  const episodes = Math.max(1, ...curves.map((c) => c.n));
+  const chosen = curves.find((c) => c.id === selected && c.returns) ?? null;
+
+  // The y-range: everything, or (zoomed) the 5th percentile of every episode up, so that a
+  // few terrible early episodes are clipped and marked instead of squashing the rest.
+  const every = curves.flatMap((c) => (c.returns ? c.returns : [...c.low, ...c.high]));
+  const smooths = curves.flatMap((c) => c.smooth);
+  const high = Math.max(...every, ...smooths);
+  const fullLow = Math.min(...every, ...smooths);
+  let low = fullLow;
+  if (zoomed) {
+    const robust = Math.min(percentile(every, 0.05), percentile(smooths, 0.02));
+    low = Math.max(fullLow, robust - 0.08 * (high - robust || 1));
   }
-  // A "0" tick only where it does not collide with the low or high one.
-  if (Math.min(y(0) - y(high), y(low) - y(0)) > 16) {
-    svg.append(element("text", { x: pad.left - 6, y: y(0) + 4, "text-anchor": "end", class: "tick" }, "0"));
+  if (high - low < 1e-9) low = high - 1;
+  const span = high - low;
+  const top = high + span * 0.04;
+  const bottom = low;
+  const plotW = width - pad.left - pad.right;
+  const plotH = height - pad.top - pad.bottom;
+  const x = (index) => pad.left + (episodes === 1 ? plotW / 2 : (index / (episodes - 1)) * plotW);
+  const y = (val) => pad.top + ((top - Math.max(bottom, val)) / (top - bottom)) * plotH;
+
+  const svg = element("svg", {
+    width, height, viewBox: `0 0 ${width} ${height}`, class: "curve", role: "img",
+    "aria-label": summary(curves),
+  });
+  // Gridlines and ticks.
+  const grid = element("g", { class: "grid" });
+  for (const tick of niceTicks(bottom, top, phone ? 4 : 6)) {
+    if (tick < bottom - 1e-9 || tick > top + 1e-9) continue;
+    grid.append(element("line", { x1: pad.left, x2: width - pad.right, y1: y(tick), y2: y(tick), class: tick === 0 ? "zero" : "gridline" }));
+    grid.append(element("text", { x: pad.left - 6, y: y(tick) + 4, "text-anchor": "end", class: "tick" }, formatReward(tick)));
   }
-  const path = (values) => values.map((value, index) => `${index ? "L" : "M"}${x(index).toFixed(1)},${y(value).toFixed(1)}`).join("");
-  svg.append(element("path", { d: path(returns), class: "raw" }));
-  svg.append(element("path", { d: path(smooth), class: "smooth" }));
-  // A single episode is a point, which a path does not draw: mark it with a dot.
-  if (returns.length === 1) {
-    svg.append(element("circle", { cx: x(0), cy: y(returns[0]), r: 5, class: "dot" }));
+  const xTicks = niceTicks(1, episodes, phone ? 4 : 7).filter((t) => t >= 1 && t <= episodes && Number.isInteger(t));
+  if (!xTicks.includes(1)) xTicks.unshift(1);
+  for (const tick of xTicks) {
+    const at = x(tick - 1);
+    grid.append(element("line", { x1: at, x2: at, y1: pad.top, y2: height - pad.bottom, class: "gridline" }));
+    grid.append(element("line", { x1: at, x2: at, y1: height - pad.bottom, y2: height - pad.bottom + 5, class: "axisline" }));
+    grid.append(element("text", { x: at, y: height - pad.bottom + 18, "text-anchor": "middle", class: "tick" }, `${tick}`));
   }
-  svg.append(element("text", { x: (width + pad.left) / 2, y: height - 8, "text-anchor": "middle", class: "axis" }, `episode (1 to ${returns.length})`));
-  svg.append(element("text", { x: 14, y: height / 2, transform: `rotate(-90 14 ${height / 2})`, "text-anchor": "middle", class: "axis" }, "return"));
-  const legend = document.createElement("p");
-  legend.className = "legend";
-  legend.innerHTML = `<span class="key raw">thin line</span>: each episode · <span class="key smooth">thick line</span>: average of ${window}`;
-  box.replaceChildren(svg, legend);
+  grid.append(element("line", { x1: pad.left, x2: pad.left, y1: pad.top, y2: height - pad.bottom, class: "axisline" }));
+  grid.append(element("line", { x1: pad.left, x2: width - pad.right, y1: height - pad.bottom, y2: height - pad.bottom, class: "axisline" }));
+  grid.append(element("text", { x: pad.left + plotW / 2, y: height - 6, "text-anchor": "middle", class: "axis" }, "episode"));
+  grid.append(element("text", { x: 13, y: pad.top + plotH / 2, transform: `rotate(-90 13 ${pad.top + plotH / 2})`, "text-anchor": "middle", class: "axis" }, "return (total reward)"));
+  svg.append(grid);
+
+  const line = (values) => values.map((val, index) => `${index ? "L" : "M"}${x(index).toFixed(1)},${y(val).toFixed(1)}`).join("");
+  const plot = element("g", { class: "plot" });
+  // The chosen run's every episode, thin, under the averages.
+  if (chosen) {
+    plot.append(element("path", { d: line(chosen.returns), class: "raw", stroke: COLOURS[chosen.colour % COLOURS.length] }));
+  }
+  for (const curve of curves) {
+    const colour = COLOURS[curve.colour % COLOURS.length];
+    if (curve.mean) {
+      const band = `${line(curve.high)}${curve.low.map((val, index) => `L${x(curve.low.length - 1 - index).toFixed(1)},${y(curve.low[curve.low.length - 1 - index]).toFixed(1)}`).join("")}Z`;
+      plot.append(element("path", { d: band, class: "band", fill: colour, "data-series": curve.id }));
+    }
+    plot.append(element("path", {
+      d: line(curve.smooth), class: `smooth${curve.id === selected ? " chosen" : ""}`, stroke: colour,
+      "stroke-dasharray": DASHES[curve.colour % DASHES.length], "data-series": curve.id, "data-testid": "curve",
+    }));
+    // A single episode is a point, which a path does not draw: mark it with a dot.
+    if (curve.n === 1) plot.append(element("circle", { cx: x(0), cy: y(curve.smooth[0]), r: 5, class: "dot", fill: colour }));
+  }
+  svg.append(plot);
+
+  // Episodes below the clipped range: a marker on the bottom edge for each.
+  const clipped = [];
+  for (const curve of curves) {
+    (curve.returns ?? curve.low).forEach((val, index) => {
+      if (val < bottom - 1e-9) clipped.push({ index, val, colour: COLOURS[curve.colour % COLOURS.length] });
+    });
+  }
+  if (clipped.length) {
+    const marks = element("g", { class: "clipped", "data-testid": "clipped-marks" });
+    for (const { index, colour } of clipped) {
+      const cx = x(index);
+      const cy = height - pad.bottom - 1;
+      marks.append(element("path", { d: `M${cx - 4},${cy - 7}L${cx + 4},${cy - 7}L${cx},${cy}Z`, fill: colour }));
+    }
+    svg.append(marks);
+  }
+
+  // The final average at the end of each line (labels pushed apart so none overlaps).
+  const ends = curves.map((curve) => ({ curve, at: y(curve.smooth[curve.n - 1]), val: curve.smooth[curve.n - 1] }))
+    .sort((a, b) => a.at - b.at);
+  for (let i = 1; i < ends.length; i += 1) ends[i].at = Math.max(ends[i].at, ends[i - 1].at + 13);
+  const labels = element("g", { class: "ends" });
+  for (const end of ends) {
+    labels.append(element("text", {
+      x: x(end.curve.n - 1) + 6, y: Math.min(end.at, height - pad.bottom) + 4, class: "end-label",
+      fill: COLOURS[end.curve.colour % COLOURS.length], "data-testid": "final-average",
+    }, fixed(end.val, 1)));
+  }
+  svg.append(labels);
+
+  // The read-out: hover, or focus the chart and use the arrow keys.
+  const cursor = element("line", { y1: pad.top, y2: height - pad.bottom, class: "cursor", visibility: "hidden" });
+  svg.append(cursor);
+  const catcher = element("rect", { x: pad.left, y: pad.top, width: plotW, height: plotH, class: "catcher" });
+  svg.append(catcher);
+
+  const wrap = document.createElement("div");
+  wrap.className = "chart";
+  const readout = document.createElement("p");
+  readout.className = "readout-line";
+  readout.dataset.testid = "curve-readout";
+  readout.setAttribute("aria-live", "polite");
+  const hint = "Point at the chart (or focus it and press ← →) to read any episode.";
+  readout.textContent = hint;
+  const show = (index) => {
+    const at = Math.max(0, Math.min(episodes - 1, index));
+    cursor.setAttribute("x1", x(at));
+    cursor.setAttribute("x2", x(at));
+    cursor.setAttribute("visibility", "visible");
+    const parts = curves.filter((c) => at < c.n).map((c) => {
+      const own = c.returns && c.id === selected ? `return ${formatReward(c.returns[at])}, ` : "";
+      return `${c.label}: ${own}average ${fixed(c.smooth[at], 2)}`;
+    });
+    readout.textContent = `Episode ${at + 1} · ${parts.join(" · ")}`;
+    wrap.dataset.episode = at + 1;
+  };
+  const fromPointer = (event) => {
+    const rect = svg.getBoundingClientRect();
+    const px = ((event.clientX - rect.left) / rect.width) * width;
+    return Math.round(((px - pad.left) / plotW) * (episodes - 1));
+  };
+  catcher.addEventListener("pointermove", (event) => show(fromPointer(event)));
+  catcher.addEventListener("pointerleave", () => {
+    cursor.setAttribute("visibility", "hidden");
+    readout.textContent = hint;
+  });
+  const holder = document.createElement("div");
+  holder.className = "chart-svg";
+  holder.tabIndex = 0;
+  holder.setAttribute("role", "group");
+  holder.setAttribute("aria-label", "Learning curves: press the left and right arrow keys to read the episodes");
+  holder.addEventListener("keydown", (event) => {
+    const step = { ArrowRight: 1, ArrowLeft: -1, PageUp: 10, PageDown: -10 }[event.key];
+    if (step === undefined && event.key !== "Home" && event.key !== "End") return;
+    event.preventDefault();
+    const now = Number(wrap.dataset.episode ?? 0) - 1;
+    if (event.key === "Home") show(0);
+    else if (event.key === "End") show(episodes - 1);
+    else show((now < 0 ? 0 : now) + step);
+  });
+  holder.append(svg);
+  wrap.append(holder, readout);
+  if (clipped.length || !zoomed) {
+    const note = document.createElement("p");
+    note.className = "clip-note";
+    const lowest = Math.min(...clipped.map((c) => c.val));
+    const button = document.createElement("button");
+    button.type = "button";
+    button.className = "small";
+    button.dataset.testid = "curve-zoom";
+    if (zoomed) {
+      note.append(`▼ ${clipped.length} ${clipped.length === 1 ? "episode is" : "episodes are"} below ${formatReward(Math.round(bottom))} (lowest ${formatReward(lowest)}), drawn on the bottom edge so the learning stays readable. `);
+      button.textContent = "Show every episode";
+    } else {
+      note.append("Showing every episode: the worst ones set the scale. ");
+      button.textContent = "Zoom to the learning";
+    }
+    button.addEventListener("click", () => onZoom?.(!zoomed));
+    note.append(button);
+    wrap.append(note);
+  }
+  box.replaceChildren(wrap);
+  return wrap;
+}
+
+function summary(curves) {
+  return curves.map((c) => {
+    const first = c.smooth[Math.min(c.window ?? 1, c.n) - 1];
+    const last = c.smooth[c.n - 1];
+    return `${c.label}: over ${c.n} episodes the average return went from ${fixed(first, 1)} to ${fixed(last, 1)}`;
+  }).join("; ");
 }

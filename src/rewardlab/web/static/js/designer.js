@@ -2,7 +2,7 @@
 
 import { ApiError, api } from "./api.js";
 import { CELL } from "./world.js";
-import { kindClass } from "./gridview.js";
+import { drawGrid as drawGridView } from "./gridview.js";
 
 const REWARDS = ["goal", "step", "wall", "danger", "small_goal"];
 /** The rule controls: the API's field name → the form input's name. */
@@ -64,6 +64,8 @@ export class Designer {
     this.cells[0][0] = "S";
     this.cells[rows - 1][cols - 1] = "G";
     this.focus = { row: 0, col: 0 };
+    // A blank grid is a new design, not the map it was copied from.
+    this.root.querySelector("#design-name").value = `my ${rows} × ${cols} grid`;
     this.changed();
   }
 
@@ -155,27 +157,10 @@ export class Designer {
   drawGrid() {
     // Redrawing replaces the cells, so a keyboard user's focus has to be put back.
     const hadFocus = this.gridBox.contains(document.activeElement);
-    const wide = this.cells[0].length > 12;
-    const rows = this.cells.map((line, row) => {
-      const tr = document.createElement("div");
-      tr.setAttribute("role", "row");
-      tr.className = "design-row";
-      line.forEach((kind, col) => {
-        const cell = document.createElement("div");
-        cell.setAttribute("role", "gridcell");
-        cell.className = `dcell kind-${kindClass(kind)}`;
-        cell.dataset.row = row;
-        cell.dataset.col = col;
-        cell.tabIndex = row === this.focus.row && col === this.focus.col ? 0 : -1;
-        cell.setAttribute("aria-label", `Row ${row + 1}, column ${col + 1}: ${CELL[kind].word}`);
-        cell.textContent = wide ? (kind === "." ? "" : kind) : CELL[kind].emoji;
-        tr.append(cell);
-      });
-      return tr;
+    drawGridView(this.gridBox, { rows: this.cells }, {
+      interactive: true, focus: this.focus, minCell: 14, maxCell: 52,
+      label: "Your design: arrow keys move between cells, Enter paints",
     });
-    this.gridBox.style.setProperty("--cols", this.cells[0].length);
-    this.gridBox.classList.toggle("wide", wide);
-    this.gridBox.replaceChildren(...rows);
     if (hadFocus) this.focusedCell().focus();
   }
 

@@ -1,6 +1,6 @@
 // The interactive reward graph: one labelled bar per action, up for rewards, down for penalties.
 
-import { signed } from "./world.js";
+import { reward as signed } from "./format.js";
 
 export class RewardGraph {
   constructor(box) {

@@ -8,6 +8,12 @@ import { Quiz } from "./quiz.js";
 import { Simulator } from "./simulator.js";
 import { Trainer } from "./trainer.js";
 
+/** Scroll to `target`: smoothly, unless the reader asked for less motion. */
+function reveal(target) {
+  const still = window.matchMedia("(prefers-reduced-motion: reduce)").matches;
+  target.scrollIntoView({ behavior: still ? "instant" : "smooth", block: "start" });
+}
+
 async function start() {
   // The lab's limits, learners, words and marks, read once: the page restates none of them.
   const [meta, { maps }] = await Promise.all([api("/api/meta"), api("/api/maps")]);
@@ -20,12 +26,12 @@ async function start() {
   const designer = new Designer(document.querySelector("#designer"), {
     play: (tables) => {
       simulator.use(tables, true);
-      document.querySelector("#s8-9").scrollIntoView();
-      simulator.gridBox.focus();
+      reveal(document.querySelector("#play"));
+      simulator.gridBox.focus({ preventScroll: true });
     },
     train: (designSource) => {
       trainer.useDesign(designSource);
-      document.querySelector("#trainer").scrollIntoView();
+      reveal(document.querySelector("#trainer"));
     },
   }, meta.limits);
   await Promise.all([

@@ -4,7 +4,8 @@ import { api } from "./api.js";
 import { drawGrid } from "./gridview.js";
 import { RewardGraph } from "./graph.js";
 import { recordManual } from "./state.js";
-import { World, describe, direction, signed } from "./world.js";
+import { World, describe, direction } from "./world.js";
+import { reward as formatReward, typeset } from "./format.js";
 
 const DESIGN = "design";
 const KEYS = { ArrowUp: "up", ArrowDown: "down", ArrowLeft: "left", ArrowRight: "right" };
@@ -26,7 +27,8 @@ export class Simulator {
     for (const button of root.querySelectorAll("[data-move]")) {
       button.addEventListener("click", () => this.move(button.dataset.move));
     }
-    root.querySelector("[data-testid=reset]").addEventListener("click", () => this.reset());
+    this.resetButton = root.querySelector("[data-testid=reset]");
+    this.resetButton.addEventListener("click", () => this.reset());
     root.addEventListener("keydown", (event) => this.onKey(event));
     this.designTables = null;
     this.picker.addEventListener("change", () => {
@@ -80,21 +82,29 @@ export class Simulator {
     this.total.textContent = "0";
     this.moves.textContent = "0";
     this.message.textContent = "Start moving the robot.";
+    this.resetButton.classList.remove("nudge");
     this.graph.clear();
     this.trail = [this.state];
     this.draw();
   }
 
-  draw() {
-    drawGrid(this.gridBox, this.world, { robot: this.state, trail: this.trail });
+  /** `cue`: what the last move did to the robot's cell ({kind: "wall" | "danger" | "goal", move}). */
+  draw(cue = null) {
+    drawGrid(this.gridBox, this.world, {
+      robot: this.state,
+      trail: this.trail,
+      cue: cue && { ...cue, state: this.state },
+      label: `${this.world.name}: the robot's world`,
+    });
   }
 
   move(name) {
     if (!this.world) return;
     if (this.finished) {
-      // Keep the episode's summary; add the reminder once.
-      const reminder = "The episode is over: press Reset to start again.";
-      if (!this.message.textContent.endsWith(reminder)) this.message.textContent += ` ${reminder}`;
+      // The episode's summary already says to press Reset: point at the button, say nothing twice.
+      this.resetButton.classList.remove("nudge");
+      void this.resetButton.offsetWidth;
+      this.resetButton.classList.add("nudge");
       return;
     }
     const action = this.world.actionIndex(name);
@@ -108,16 +118,16 @@ export class Simulator {
     this.count += 1;
     this.totalReward += outcome.reward;
     this.trail.push(this.state);
-    this.current.textContent = signed(outcome.reward);
-    this.total.textContent = signed(this.totalReward);
+    this.current.textContent = formatReward(outcome.reward);
+    this.total.textContent = formatReward(this.totalReward);
     this.moves.textContent = `${this.count}`;
     this.graph.add(this.count, outcome.reward, `${name}, ${outcome.event}`);
     // On a slip the robot went elsewhere than asked: name the way it really went.
     const went = outcome.slipped ? direction(this.world, from, outcome.nextState) : name;
-    let text = describe(outcome, this.words, went);
+    let text = typeset(describe(outcome, this.words, went));
     if (outcome.terminated) {
       this.finished = true;
-      text += `. Total ${signed(this.totalReward)} in ${this.count} moves. Press Reset to play again.`;
+      text += `. Total ${formatReward(this.totalReward)} in ${this.count} moves. Press Reset to play again.`;
       // A design may share a built-in map's name; only built-in maps are compared with the trainer.
       recordManual(this.designed ? `${DESIGN}:${this.world.name}` : this.world.name, this.totalReward);
     } else if (this.count >= this.world.max_steps) {
@@ -125,7 +135,8 @@ export class Simulator {
       text += `. Out of time after ${this.count} moves: press Reset.`;
     }
     this.message.textContent = text;
-    this.draw();
+    const cue = { wall: "wall", danger: "danger", goal: "goal" }[outcome.event];
+    this.draw(cue ? { kind: cue, move: went } : null);
   }
 }
 
@@ -135,11 +146,11 @@ export function rulesLine(tables) {
   const hasSmallGoal = tables.rows.some((row) => row.includes("g"));
   const danger = { continue: "the robot carries on", end: "the episode ends", restart: "the robot goes back to the start" }[tables.danger];
   const parts = [
-    `Rewards: goal ${signed(r.goal)}`,
-    ...(hasSmallGoal ? [`small goal ${signed(r.small_goal)}`] : []),
-    `normal move ${signed(r.step)}`,
-    `wall or edge ${signed(r.wall)}`,
-    `danger ${signed(r.danger)}${danger ? ` (then ${danger})` : ""}`,
+    `Rewards: goal ${formatReward(r.goal)}`,
+    ...(hasSmallGoal ? [`small goal ${formatReward(r.small_goal)}`] : []),
+    `normal move ${formatReward(r.step)}`,
+    `wall or edge ${formatReward(r.wall)}`,
+    `danger ${formatReward(r.danger)}${danger ? ` (then ${danger})` : ""}`,
   ];
   const slip = tables.slip > 0 ? ` Slippery: a move goes sideways ${Math.round(tables.slip * 100)}% of the time.` : "";
   return `${parts.join(", ")}.${slip} Time limit: ${tables.max_steps} moves, then the episode stops.`;

@@ -1,12 +1,20 @@
 // 8.8 and the mini project: train on the server, then show what the robot learned.
+//
+// Every run of this session stays on the chart (up to the lab's limit), named by what
+// differs between them, so 8.6's "ε = 0 or ε = 0.1" and 8.15's mistakes can be seen side by
+// side; any of them can be shown on the grid again. "Train over several seeds" draws a
+// run's mean and spread.
 
 import { ApiError, api } from "./api.js";
-import { drawCurve } from "./chart.js";
+import { COLOURS, drawChart, movingAverage, windowFor } from "./chart.js";
 import { drawGrid } from "./gridview.js";
 import { events, manualBest } from "./state.js";
-import { World, plain, signed } from "./world.js";
+import { World } from "./world.js";
+import { fixed, percent, reward as formatReward, signedValue, typeset, value as formatValue } from "./format.js";
+import { Stepper } from "./stepper.js";
 
 const NUMBER_FIELDS = ["alpha", "gamma", "epsilon", "epsilon_min", "temperature", "episodes", "seed"];
+const DESIGN = "design";
 
 /**
  * How the page names and explains each exploration schedule the server lists, what it calls
@@ -48,8 +56,13 @@ function count(n, word) {
   return `${n} ${word}${n === 1 ? "" : "s"}`;
 }
 
+/** A setting as a person writes it: 0.1, not 0.10000000000000001. */
+function setting(number) {
+  return `${+Number(number).toPrecision(6)}`;
+}
+
 export class Trainer {
-  /** `meta`: GET /api/meta, for the learner table, the schedules and the default trace. */
+  /** `meta`: GET /api/meta, for the learner table, the schedules, the trace and the limits. */
   constructor(root, meta) {
     this.root = root;
     this.form = root.querySelector("#train-form");
@@ -57,22 +70,38 @@ export class Trainer {
     this.status = root.querySelector("#train-status");
     this.results = root.querySelector("#train-results");
     this.schedule = this.form.querySelector("[name=schedule]");
+    this.gridBox = root.querySelector("#train-grid");
     this.learners = new Map(meta.algorithms.map((learner) => [learner.name, learner]));
     this.defaultTrace = meta.default_trace;
+    this.maxRuns = meta.limits.constants.max_compared_runs;
     this.offer(meta);
     /** A function returning the designer's current design, once "Train on it" was pressed. */
     this.designSource = null;
-    this.trainedOnDesign = false;
+    /** This session's runs, oldest first; `shown` is the one on the grid. */
+    this.runs = [];
+    this.shown = null;
+    this.zoomed = true;
+    this.nextId = 1;
+    this.stepper = new Stepper(root.querySelector("#stepper"), this);
     this.form.addEventListener("submit", (event) => {
       event.preventDefault();
       this.run();
     });
+    root.querySelector("#train-seeds").addEventListener("click", () => this.runSeeds());
     this.schedule.addEventListener("change", () => this.showSchedule());
+    this.picker.addEventListener("change", () => this.mapChanged());
     this.showSchedule();
     root.querySelector("#train-animate").addEventListener("click", () => this.animate());
-    root.querySelector("#trace-next").addEventListener("click", () => this.showTrace(this.traceIndex + 1));
-    root.querySelector("#trace-prev").addEventListener("click", () => this.showTrace(this.traceIndex - 1));
     events.addEventListener("manual", () => this.compare());
+    // The Q-table and the grid point at each other: hover (or focus) one, see the other.
+    const qtable = root.querySelector("#train-qtable");
+    for (const kind of ["pointerover", "focusin"]) {
+      qtable.addEventListener(kind, (event) => this.point(event.target.closest("tr[data-state]")?.dataset.state, "table"));
+      this.gridBox.addEventListener(kind, (event) => this.point(event.target.closest("[data-state]")?.dataset.state, "grid"));
+    }
+    qtable.addEventListener("pointerleave", () => this.point(null));
+    this.gridBox.addEventListener("pointerleave", () => this.point(null));
+    new ResizeObserver(() => this.drawCurves()).observe(root.querySelector("#train-curve"));
   }
 
   /** Fill the algorithm and schedule pickers from the server's tables; the first is the default. */
@@ -110,19 +139,40 @@ export class Trainer {
   useDesign(source) {
     this.designSource = source;
     const design = source();
-    let option = this.picker.querySelector("option[value=design]");
+    let option = this.picker.querySelector(`option[value=${DESIGN}]`);
     if (!option) {
-      option = new Option("", "design");
+      option = new Option("", DESIGN);
       this.picker.append(option);
     }
     option.textContent = `${design.name} (your design)`;
-    this.picker.value = "design";
+    this.picker.value = DESIGN;
+    this.mapChanged();
     this.status.textContent = `Ready to train on your design “${design.name}”.`;
+  }
+
+  /** A new map in the picker: the grid's results belong to another map, so they go. */
+  mapChanged() {
+    clearInterval(this.timer);
+    const run = this.shownRun();
+    if (run && run.mapKey !== this.mapKey()) {
+      this.setResults(false);
+      this.shown = null;
+      this.drawCurves();
+      this.status.textContent = `Map changed to “${this.mapLabel()}”: press Train to train on it. The chart keeps this session's runs.`;
+    }
   }
 
   /** The designer's current design when the picker is on it, else null. */
   currentDesign() {
-    return this.picker.value === "design" && this.designSource ? this.designSource() : null;
+    return this.picker.value === DESIGN && this.designSource ? this.designSource() : null;
+  }
+
+  mapKey(design = this.currentDesign()) {
+    return design ? `${DESIGN}:${design.name}` : this.picker.value;
+  }
+
+  mapLabel() {
+    return this.picker.selectedOptions[0]?.textContent ?? this.picker.value;
   }
 
   request(design) {
@@ -141,160 +191,365 @@ export class Trainer {
     return body;
   }
 
-  async run() {
+  clearErrors() {
     for (const node of this.form.querySelectorAll(".field-error")) node.textContent = "";
     for (const node of this.form.querySelectorAll("[aria-invalid]")) node.removeAttribute("aria-invalid");
+  }
+
+  /** Run `work` with the train buttons disabled; a refusal is shown, and the old results go. */
+  async busy(message, work) {
+    this.clearErrors();
     clearInterval(this.timer);
-    const design = this.currentDesign();
-    const body = this.request(design);
-    if (design) this.picker.querySelector("option[value=design]").textContent = `${design.name} (your design)`;
-    this.status.textContent = "Training on the server…";
-    const button = this.form.querySelector("[type=submit]");
-    button.disabled = true;
+    this.status.className = "status";
+    this.status.textContent = message;
+    const buttons = [this.form.querySelector("[type=submit]"), this.root.querySelector("#train-seeds")];
+    for (const button of buttons) button.disabled = true;
     try {
+      await work();
+    } catch (error) {
+      this.fail(error);
+    } finally {
+      for (const button of buttons) button.disabled = false;
+    }
+  }
+
+  async run() {
+    await this.busy("Training on the server…", async () => {
+      const design = this.currentDesign();
+      const body = this.request(design);
+      if (design) this.picker.querySelector(`option[value=${DESIGN}]`).textContent = `${design.name} (your design)`;
       const tables = design
         ? await api("/api/maps/compile", design)
         : await api(`/api/maps/${encodeURIComponent(body.map)}`);
       const result = await api("/api/train", body);
-      this.world = new World(tables);
-      this.result = result;
-      this.trainedOnDesign = Boolean(design);
+      const run = this.keep({
+        kind: "single", body, result, world: new World(tables), mapKey: this.mapKey(design),
+        mapName: design ? design.name : body.map,
+      });
+      this.shown = run.id;
       this.show();
-    } catch (error) {
-      this.fail(error);
-    } finally {
-      button.disabled = false;
-    }
+    });
+  }
+
+  async runSeeds() {
+    const seeds = Number(this.form.querySelector("[name=seeds]").value);
+    await this.busy(`Training ${count(seeds, "seed")} on the server…`, async () => {
+      const design = this.currentDesign();
+      // The seeds' runs record no single updates, whatever the body asks for.
+      const body = { ...this.request(design), seeds };
+      const result = await api("/api/train/seeds", body);
+      const curves = result.runs.map((one) => movingAverage(one.returns, windowFor(one.returns.length)));
+      const n = result.episodes;
+      const mean = Array.from({ length: n }, (_, i) => curves.reduce((sum, c) => sum + c[i], 0) / curves.length);
+      const spread = mean.map((m, i) => Math.sqrt(curves.reduce((sum, c) => sum + (c[i] - m) ** 2, 0) / curves.length));
+      const run = this.keep({
+        kind: "seeds", body, result, mapKey: this.mapKey(design), mapName: design ? design.name : body.map,
+        mean, low: mean.map((m, i) => m - spread[i]), high: mean.map((m, i) => m + spread[i]),
+      });
+      const success = result.runs.map((one) => one.success_rate);
+      const finals = mean[n - 1];
+      this.status.className = "status";
+      this.status.textContent = `Trained ${count(seeds, "seed")} × ${count(n, "episode")} in ${result.seconds.toFixed(2)} s. `
+        + `The band is the mean ± 1 standard deviation of the seeds' averaged returns; the final average is ${fixed(finals, 1)}. `
+        + `Their greedy policies reached the goal in ${success.map(percent).join(", ")} of test runs.`;
+      this.drawCurves(run.id);
+    });
+  }
+
+  /** Add a run to the session's list, dropping the oldest past the lab's limit. */
+  keep(run) {
+    run.id = this.nextId;
+    run.colour = (this.nextId - 1) % COLOURS.length;
+    this.nextId += 1;
+    this.runs.push(run);
+    while (this.runs.length > this.maxRuns) this.runs.shift();
+    return run;
+  }
+
+  /** Show or hide what belongs to the shown run: its grid, Q-table, comparison and stepper. */
+  setResults(visible) {
+    this.results.hidden = !visible;
+    this.root.querySelector("#train-learned").hidden = !visible;
+  }
+
+  shownRun() {
+    return this.runs.find((run) => run.id === this.shown) ?? null;
   }
 
   fail(error) {
+    // Whatever was on the grid belongs to the last good run, not to these settings: hide it.
+    this.setResults(false);
+    this.shown = null;
+    this.drawCurves();
+    this.status.className = "status error";
     const field = error instanceof ApiError ? error.field : null;
     const input = field && this.form.querySelector(`[name="${field}"]:not(:disabled)`);
     if (input) {
       input.setAttribute("aria-invalid", "true");
-      this.form.querySelector(`#err-${field}`).textContent = error.message;
+      this.form.querySelector(`#err-${field}`).textContent = typeset(error.message);
       input.focus();
       // The reason is shown once, next to its field.
       this.status.textContent = "Not trained: one setting needs fixing (marked in red, with the reason beside it).";
       return;
     }
     const where = field === "text" ? " (fix the map in the designer, 8.5)" : "";
-    this.status.textContent = `Not trained: ${error.message}${where}`;
+    this.status.textContent = `Not trained: ${typeset(error.message)}${where}`;
   }
 
-  show() {
+  /** Show run `id` (default: the one shown) on the grid, the Q-table and the stepper. */
+  show(id = this.shown) {
     clearInterval(this.timer);
+    const run = this.runs.find((one) => one.id === id && one.kind === "single");
+    if (!run) return;
+    this.shown = run.id;
+    this.world = run.world;
+    this.result = run.result;
     const result = this.result;
     const { evaluation, rollout } = result;
     const success = Math.round(evaluation.success_rate * 100);
     const optimal = result.optimal === null ? "" : result.optimal ? " Its greedy policy is optimal (checked against value iteration)." : " Its greedy policy is not optimal yet: try more episodes or more exploration.";
+    this.status.className = "status ok";
     this.status.textContent = `Trained ${count(result.episodes, "episode")} of ${this.learners.get(result.algo).cli_name} in ${result.seconds.toFixed(2)} s (${result.backend}). `
-      + `Its learned path: ${rollout.verdict}. Following its policy, it reached the goal in ${success}% of ${evaluation.episodes} test runs.${optimal}`;
-    this.results.hidden = false;
-    drawCurve(this.root.querySelector("#train-curve"), result.returns);
-    this.drawLearned(this.world.start, []);
-    this.root.querySelector("#train-path").textContent = "";
+      + `Its learned path: ${typeset(rollout.verdict)}. Following its policy, it reached the goal in ${success}% of ${evaluation.episodes} test runs.${optimal}`;
+    this.setResults(true);
+    this.root.querySelector("#train-grid-title").textContent = `What run ${run.id} learned on “${run.mapName}”: the value of each cell and its best moves`;
+    this.drawCurves();
+    this.drawLearned(this.world.start, null);
+    this.walkStatus(null);
+    this.explainDiscount();
     this.drawQTable();
     this.compare();
-    this.showTrace(0);
+    this.stepper.use(this.world, result);
   }
 
-  drawLearned(robot, trail) {
-    drawGrid(this.root.querySelector("#train-grid"), this.world, {
-      robot, trail, values: this.result.v, policy: this.result.policy, ties: this.result.best_actions,
-      caption: "Numbers: value V(s) = best Q-value · arrow: best move · “=” with several arrows: a tie, and the robot picks one of them at random · darker: more valuable",
+  /** The grid for the shown run: `robot` where it stands, `trail` the states it walked. */
+  drawLearned(robot, trail, extra = {}) {
+    drawGrid(this.gridBox, this.world, {
+      robot, trail, values: extra.values ?? this.result.v, ties: extra.ties ?? this.result.best_actions,
+      highlight: extra.highlight ?? null, maxCell: 64,
+      label: "What the robot learned: the value of each cell and its best moves",
     });
+  }
+
+  drawCurves(fresh = null) {
+    const box = this.root.querySelector("#train-curve");
+    const labels = this.labels();
+    const series = this.runs.map((run) => run.kind === "single"
+      ? { id: run.id, label: labels.get(run.id), colour: run.colour, returns: run.result.returns }
+      : { id: run.id, label: labels.get(run.id), colour: run.colour, mean: run.mean, low: run.low, high: run.high });
+    const figure = this.root.querySelector("#train-figure");
+    figure.hidden = series.length === 0;
+    if (!series.length) return;
+    drawChart(box, series, {
+      selected: this.shown ?? fresh, zoomed: this.zoomed,
+      onZoom: (zoomed) => {
+        this.zoomed = zoomed;
+        this.drawCurves();
+      },
+    });
+    this.drawLegend(labels);
+  }
+
+  /** The legend: one entry per run, named by what differs; a button shows it on the grid. */
+  drawLegend(labels) {
+    const list = this.root.querySelector("#train-runs");
+    const items = this.runs.map((run) => {
+      const item = document.createElement("li");
+      item.className = "run";
+      item.dataset.testid = "run";
+      const swatch = document.createElement("span");
+      swatch.className = "swatch";
+      swatch.setAttribute("aria-hidden", "true");
+      swatch.style.setProperty("--colour", COLOURS[run.colour % COLOURS.length]);
+      swatch.dataset.dash = `${run.colour % 8}`;
+      const last = run.kind === "single"
+        ? movingAverage(run.result.returns, windowFor(run.result.returns.length)).at(-1)
+        : run.mean.at(-1);
+      const name = document.createElement(run.kind === "single" ? "button" : "span");
+      name.className = "run-name";
+      name.textContent = `${run.id}. ${labels.get(run.id)}`;
+      const final = document.createElement("span");
+      final.className = "run-final";
+      final.textContent = `final average ${fixed(last, 1)}`;
+      if (run.kind === "single") {
+        name.type = "button";
+        name.setAttribute("aria-pressed", `${run.id === this.shown}`);
+        name.title = "Show this run on the grid";
+        name.addEventListener("click", () => this.show(run.id));
+      }
+      const remove = document.createElement("button");
+      remove.type = "button";
+      remove.className = "run-remove";
+      remove.textContent = "×";
+      remove.setAttribute("aria-label", `Remove run ${run.id} from the chart`);
+      remove.addEventListener("click", () => {
+        this.runs = this.runs.filter((one) => one.id !== run.id);
+        if (this.shown === run.id) {
+          this.shown = null;
+          this.setResults(false);
+        }
+        this.drawCurves();
+      });
+      item.append(swatch, name, final, remove);
+      return item;
+    });
+    list.replaceChildren(...items);
+  }
+
+  /**
+   * Each run's name: the settings in which the runs on the chart differ ("ε = 0" and
+   * "ε = 0.1"), or, for one run, its main settings.
+   */
+  labels() {
+    const words = (run) => {
+      const b = run.body;
+      const schedule = SCHEDULE_WORDS[b.schedule] ?? { label: b.schedule };
+      return {
+        map: `map ${run.mapName}`,
+        algo: this.learners.get(b.algo)?.label ?? b.algo,
+        schedule: schedule.label,
+        epsilon: b.epsilon === undefined || schedule.ignoresEpsilon ? null : `ε = ${setting(b.epsilon)}`,
+        epsilon_min: b.epsilon_min === undefined ? null : `ε floor ${setting(b.epsilon_min)}`,
+        temperature: b.temperature === undefined ? null : `τ = ${setting(b.temperature)}`,
+        alpha: `α = ${setting(b.alpha)}`,
+        gamma: `γ = ${setting(b.gamma)}`,
+        episodes: count(b.episodes, "episode"),
+        seed: run.kind === "seeds" ? `seeds ${b.seed}–${b.seed + b.seeds - 1}` : `seed ${b.seed}`,
+        design: b.text ? `design “${run.mapName}”` : null,
+      };
+    };
+    const all = this.runs.map(words);
+    const keys = Object.keys(all[0] ?? {});
+    const differing = keys.filter((key) => new Set(all.map((w) => w[key] ?? "")).size > 1);
+    const labels = new Map();
+    this.runs.forEach((run, index) => {
+      const w = all[index];
+      let parts = differing.map((key) => w[key]).filter(Boolean);
+      if (!parts.length) {
+        parts = this.runs.length > 1 ? ["same settings"] : [w.map, w.algo, w.epsilon ?? w.schedule].filter(Boolean);
+      }
+      if (run.kind === "seeds" && !differing.includes("seed")) parts.push(`mean of ${count(run.body.seeds, "seed")}`);
+      labels.set(run.id, parts.join(", "));
+    });
+    return labels;
+  }
+
+  /** Why V(start) is not the path's total: it counts a reward t moves ahead only γ^t. */
+  explainDiscount() {
+    const { rollout, config, v } = this.result;
+    const gamma = config.gamma;
+    const discounted = rollout.rewards.reduce((sum, r, t) => sum + r * gamma ** t, 0);
+    const last = rollout.rewards.at(-1) ?? 0;
+    this.root.querySelector("#train-discount").textContent =
+      `Why is V(start) = ${formatValue(v[this.world.start])} when the path pays ${formatReward(rollout.total_reward)}? `
+      + `A value is a discounted total: a reward t moves ahead counts only γ^t of itself (γ = ${setting(gamma)}), so the last reward of this `
+      + `${count(rollout.steps, "move")} path, ${formatReward(last)}, is worth ${signedValue(last * gamma ** Math.max(0, rollout.steps - 1))} from the start. `
+      + `The path's rewards discounted this way add up to ${formatValue(discounted)}; the path's plain total is ${formatReward(rollout.total_reward)}.`;
   }
 
   drawQTable() {
     const { q, best_actions: ties } = this.result;
     const names = this.world.action_names;
+    const arrows = this.world.arrows ?? names;
     const table = document.createElement("table");
     table.className = "qtable";
-    table.createCaption().textContent = `Q-table: ${q.length} states × ${names.length} actions`;
+    table.createCaption().textContent = `Q-table: ${q.length} states × ${names.length} actions (★ best; several ★ in a row are a tie)`;
     const head = table.createTHead().insertRow();
-    for (const title of ["State", "Cell", ...names.map((name) => `Q(s, ${name})`)]) {
+    const cellHead = document.createElement("th");
+    cellHead.scope = "col";
+    cellHead.textContent = "Cell";
+    head.append(cellHead);
+    names.forEach((name, action) => {
       const th = document.createElement("th");
       th.scope = "col";
-      th.textContent = title;
+      const glyph = document.createElement("span");
+      glyph.setAttribute("aria-hidden", "true");
+      glyph.textContent = `${arrows[action]} `;
+      const word = document.createElement("span");
+      word.className = "qword";
+      word.textContent = name;
+      th.append(glyph, word);
       head.append(th);
-    }
+    });
     const body = table.createTBody();
     q.forEach((values, state) => {
       if (this.world.blocked[state]) return;
       const row = body.insertRow();
+      row.dataset.state = state;
+      row.tabIndex = -1;
       const th = document.createElement("th");
       th.scope = "row";
-      th.textContent = `${state}`;
-      row.append(th);
       const { row: r, col: c } = this.world.position(state);
-      row.insertCell().textContent = `(${r + 1}, ${c + 1}) ${this.world.terminal[state] ? "goal: episode ends" : ""}`;
-      values.forEach((value, action) => {
+      const kind = this.world.cell(state);
+      const mark = { S: " 🚪", G: " 🏁", g: " ⭐", X: " ⚠️" }[kind] ?? "";
+      th.textContent = `r${r + 1} c${c + 1}${mark}`;
+      th.title = `state ${state}: row ${r + 1}, column ${c + 1}${this.world.terminal[state] ? " (ends the episode)" : ""}`;
+      row.append(th);
+      values.forEach((number, action) => {
         const cell = row.insertCell();
         const best = ties[state].includes(action);
-        cell.textContent = `${plain(value)}${best ? " ★" : ""}`;
+        cell.textContent = `${formatValue(number)}${best ? "★" : ""}`;
         if (best) cell.className = "best";
       });
     });
     this.root.querySelector("#train-qtable").replaceChildren(table);
   }
 
+  /** Ring state `state` on the grid and in the Q-table (null: neither). */
+  point(state, from = null) {
+    for (const node of this.root.querySelectorAll("#train-grid .highlight, #train-qtable .highlight")) node.classList.remove("highlight");
+    if (state === null || state === undefined || !this.shown) return;
+    this.gridBox.querySelector(`.cell[data-state="${state}"]`)?.classList.add("highlight");
+    const row = this.root.querySelector(`#train-qtable tr[data-state="${state}"]`);
+    if (!row) return;
+    row.classList.add("highlight");
+    if (from !== "table") {
+      // Scroll the table's own box, never the page.
+      const box = this.root.querySelector("#train-qtable");
+      const top = row.offsetTop - box.clientHeight / 2;
+      box.scrollTop = Math.max(0, top);
+    }
+  }
+
   compare() {
     if (!this.result) return;
+    const run = this.shownRun();
+    if (!run) return;
     const box = this.root.querySelector("#train-compare");
     const walk = this.result.rollout;
-    const robot = `Trained robot: ${signed(walk.total_reward)} in ${walk.steps} moves${walk.reached_goal ? " (reached the goal)" : ""}.`;
-    const mine = this.trainedOnDesign ? undefined : manualBest(this.world.name);
+    const robot = `Trained robot: ${formatReward(walk.total_reward)} in ${walk.steps} moves${walk.reached_goal ? " (reached the goal)" : ""}.`;
+    // The simulator keys a played design as "design:<name>", like run.mapKey.
+    const mine = manualBest(run.mapKey);
     const you = mine === undefined
-      ? " You have not finished this map by hand yet: play it in the simulator (8.9) to compare."
-      : ` Your best by hand on “${this.world.name}”: ${signed(mine)}. ${mine >= walk.total_reward ? "You matched or beat the robot!" : "The robot did better: can you find its route?"}`;
+      ? ` You have not finished “${run.mapName}” by hand yet: play it in the simulator (8.9) to compare.`
+      : ` Your best by hand on “${run.mapName}”: ${formatReward(mine)}. ${mine >= walk.total_reward ? "You matched or beat the robot!" : "The robot did better: can you find its route?"}`;
     box.textContent = robot + you;
+  }
+
+  walkStatus(index) {
+    const status = this.root.querySelector("#train-path");
+    if (index === null) {
+      status.textContent = "";
+      return;
+    }
+    const { rollout } = this.result;
+    const steps = this.result.path.length - 1;
+    const soFar = rollout.rewards.slice(0, index).reduce((sum, r) => sum + r, 0);
+    const last = index === steps ? `: ${typeset(rollout.verdict)}.` : "";
+    status.textContent = `Step ${index} of ${steps} · return so far ${formatReward(soFar)}${last}`;
   }
 
   animate() {
     clearInterval(this.timer);
     const states = this.result.path;
     let index = 0;
-    const status = this.root.querySelector("#train-path");
     const tick = () => {
       this.drawLearned(states[index], states.slice(0, index + 1));
-      status.textContent = `Step ${index} of ${states.length - 1}` + (index === states.length - 1 ? `: ${this.result.rollout.verdict}.` : "");
+      this.walkStatus(index);
       index += 1;
       if (index >= states.length) clearInterval(this.timer);
     };
     tick();
     this.timer = setInterval(tick, 320);
-  }
-
-  showTrace(index) {
-    const trace = this.result.trace;
-    const view = this.root.querySelector("#trace-view");
-    if (!trace.length) {
-      view.textContent = "This algorithm recorded no single updates.";
-      return;
-    }
-    this.traceIndex = Math.max(0, Math.min(index, trace.length - 1));
-    const t = trace[this.traceIndex];
-    const names = this.world.action_names;
-    const where = (state) => {
-      const { row, col } = this.world.position(state);
-      return `state ${state} (row ${row + 1}, column ${col + 1})`;
-    };
-    const choice = t.explored ? "explored: it tried a random move" : "exploited: it took its best-known move";
-    const future = t.terminated
-      ? `(${plain(t.reward)} − ${plain(t.old_q)})`
-      : `(${plain(t.reward)} + ${plain(t.gamma)} × ${plain(t.future)} − ${plain(t.old_q)})`;
-    const lines = [
-      `Update ${this.traceIndex + 1} of ${trace.length} · episode ${t.episode + 1}, step ${t.step + 1}`,
-      `In ${where(t.state)} the robot ${choice}, ${names[t.action]}.`,
-      `It got ${signed(t.reward)} (${t.event}) and landed in ${where(t.next_state)}${t.terminated ? ", which ends the episode, so there is no future term" : ""}.`,
-    ];
-    const formula = `Q(s,a) ← ${plain(t.old_q)} + ${plain(t.alpha)} × ${future} = ${plain(t.new_q)}`;
-    view.replaceChildren(...lines.map((text) => Object.assign(document.createElement("p"), { textContent: text })));
-    const code = document.createElement("p");
-    code.className = "formula small";
-    code.dataset.testid = "trace-formula";
-    code.textContent = formula;
-    view.append(code);
   }
 }
