@@ -382,3 +382,16 @@ def test_the_q_table_fits_a_phone(lab: Page) -> None:
     box = lab.get_by_test_id("q-table")
     last_column = box.locator("thead th").last.bounding_box()
     assert last_column is not None and last_column["x"] + last_column["width"] <= 390
+
+
+def test_the_values_can_be_watched_spreading_back_from_the_goal(lab: Page) -> None:
+    train(lab, **{EPISODES: "200"})
+    grid = lab.get_by_test_id("trace-grid")
+    lab.get_by_test_id("trace-spread").click()
+    trace = lab.get_by_test_id("trace")
+    # Episodes 1, 2, 3, 5, 8, 13, …: by episode 13 some cell has learned something.
+    expect(trace).to_contain_text("episode 13 of 200", timeout=15000)
+    values = grid.locator(".cell .value").all_inner_texts()
+    assert any(v != "0.00" for v in values), values
+    lab.get_by_test_id("trace-spread").click()  # stop
+    expect(lab.get_by_test_id("trace-spread")).to_have_text("▶ Watch the values spread")

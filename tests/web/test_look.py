@@ -14,7 +14,7 @@ from playwright.sync_api import Page, expect
 
 pytestmark = pytest.mark.browser
 
-SECTIONS = ["s8-1", "s8-5", "s8-8", "s8-9", "s8-12", "s8-16", "s8-17"]
+SECTIONS = ["play", "s8-1", "s8-5", "s8-8", "s8-9", "s8-12", "s8-16", "s8-17"]
 WIDTHS = {"desktop": 1280, "phone": 390}
 
 

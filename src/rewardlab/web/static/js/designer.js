@@ -158,7 +158,7 @@ export class Designer {
     // Redrawing replaces the cells, so a keyboard user's focus has to be put back.
     const hadFocus = this.gridBox.contains(document.activeElement);
     drawGridView(this.gridBox, { rows: this.cells }, {
-      interactive: true, focus: this.focus, minCell: 14, maxCell: 52,
+      interactive: true, focus: this.focus, minCell: 14, maxCell: 60,
       label: "Your design: arrow keys move between cells, Enter paints",
     });
     if (hadFocus) this.focusedCell().focus();

@@ -71,7 +71,7 @@ export function drawGrid(box, layout, options = {}) {
   const width = box.clientWidth ? box.clientWidth - 8 : (maxCell ?? 72) * nCols;
   const { size, gap } = cellSize(width, nCols, { minCell, maxCell });
   const showValues = Boolean(values) && size >= VALUE_CELL;
-  const showWords = !values && !ties && size >= WORD_CELL;
+  const showWords = !interactive && !values && !ties && size >= WORD_CELL;
   const pitch = size + gap;
   const kindAt = (state) => layout.rows[Math.floor(state / nCols)][state % nCols];
   // A danger cell that sends the robot back to the start is never stood in: no moves, no value.
@@ -136,7 +136,8 @@ export function drawGrid(box, layout, options = {}) {
         const names = tied.map((action) => layout.action_names[action]);
         words.push(tied.length > 1 ? `best moves tie: ${names.join(" or ")}` : `best move ${names[0]}`);
       }
-      if (values && !blocked(state) && visited) {
+      // A cell that ends the episode has nothing ahead of it: its value says nothing.
+      if (values && !blocked(state) && visited && !layout.terminal?.[state]) {
         const shaded = scale.shades(state);
         if (shaded) {
           cell.classList.add("heat");

@@ -32,14 +32,41 @@ export class Stepper {
     root.querySelector("#trace-go").addEventListener("click", () => this.jump(Number(this.episode.value) - 1));
     root.querySelector("#trace-last").addEventListener("click", () => this.jump(this.result.episodes - 1));
     root.querySelector("#trace-first").addEventListener("click", () => this.jump(0));
+    this.spreadButton = root.querySelector("#trace-spread");
+    this.spreadButton.addEventListener("click", () => this.spread());
     this.episode.addEventListener("input", () => {
       this.episodeOut.textContent = this.episode.value;
     });
     this.episode.addEventListener("change", () => this.jump(Number(this.episode.value) - 1));
   }
 
+  /**
+   * Open episodes 1, 2, 3, 5, 8, … up to the last, one after another: the small grid shows
+   * the table before each, so the goal's reward can be seen flowing back toward the start.
+   */
+  async spread() {
+    if (this.spreading) {
+      this.spreading = false;
+      return;
+    }
+    const result = this.result;
+    const episodes = [];
+    for (let e = 1, f = 2; e <= result.episodes; [e, f] = [f, e + f]) episodes.push(e);
+    if (episodes.at(-1) !== result.episodes) episodes.push(result.episodes);
+    this.spreading = true;
+    this.spreadButton.textContent = "■ Stop";
+    for (const episode of episodes) {
+      if (!this.spreading || this.result !== result) break;
+      await this.jump(episode - 1);
+      await new Promise((done) => setTimeout(done, 700));
+    }
+    this.spreading = false;
+    this.spreadButton.textContent = "▶ Watch the values spread";
+  }
+
   /** A new run: its trace starts at episode 1. */
   use(world, result) {
+    this.spreading = false;
     this.world = world;
     this.result = result;
     this.episode.min = "1";
