@@ -151,9 +151,11 @@ export class Stepper {
     } else {
       choice = `exploited: it took its best-known move, ${names[t.action]}`;
     }
+    // A negative number after "×" or "−" goes in brackets: "0.9 × (−0.96) − (−1.04)".
+    const term = (number) => (number < 0 && formatValue(number).startsWith("−") ? `(${formatValue(number)})` : formatValue(number));
     const future = t.terminated
-      ? `(${num(t.reward)} − ${formatValue(t.old_q)})`
-      : `(${num(t.reward)} + ${setting(t.gamma)} × ${formatValue(t.future)} − ${formatValue(t.old_q)})`;
+      ? `(${num(t.reward)} − ${term(t.old_q)})`
+      : `(${num(t.reward)} + ${setting(t.gamma)} × ${term(t.future)} − ${term(t.old_q)})`;
     const lines = [
       `Update ${this.index + 1} of ${trace.length} · episode ${t.episode + 1} of ${this.result.episodes}, move ${t.step + 1}`,
       `In ${where(t.state)} the robot ${choice}.`,

@@ -370,7 +370,12 @@ export class Trainer {
       name.textContent = `${run.id}. ${labels.get(run.id)}`;
       const final = document.createElement("span");
       final.className = "run-final";
-      final.textContent = `final average ${fixed(last, 1)}`;
+      // The training return (exploring) next to what the learned policy earns (greedy).
+      const path = run.kind === "single"
+        ? run.result.rollout.total_reward
+        : run.result.runs.reduce((sum, one) => sum + one.path_return, 0) / run.result.runs.length;
+      final.textContent = `final average ${fixed(last, 1)} · learned path ${run.kind === "single" ? formatReward(path) : fixed(path, 1)}`;
+      final.title = "Final average: the training episodes' return, exploration included. Learned path: what the greedy policy earns from the start.";
       if (run.kind === "single") {
         name.type = "button";
         name.setAttribute("aria-pressed", `${run.id === this.shown}`);
