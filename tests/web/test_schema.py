@@ -11,7 +11,7 @@ input may cause a 500.
 from __future__ import annotations
 
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -19,14 +19,15 @@ import pytest
 import schemathesis
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from pydantic import ValidationError
 from schemathesis import Case, HookContext, Response
 from schemathesis.checks import positive_data_acceptance
 
 from rewardlab.envs.layout import parse_layout
-from rewardlab.errors import LayoutError
-from rewardlab.limits import WEB_MAX_SIDE, WEB_MIN_SIDE
-from rewardlab.web import Settings, create_app
-from rewardlab.web.schemas import MAP_FORMAT
+from rewardlab.errors import LayoutError, RewardLabError
+from rewardlab.limits import MAX_ENV_STEPS, WEB_MAX_SIDE, WEB_MIN_SIDE
+from rewardlab.web import Settings, create_app, worlds
+from rewardlab.web.schemas import MAP_FORMAT, TrainSeedsIn
 
 _DATA = tempfile.TemporaryDirectory(prefix="rewardlab-schema-")
 APP = create_app(Settings(database_url=f"sqlite:///{Path(_DATA.name) / 'lab.sqlite3'}"))
@@ -98,9 +99,39 @@ def _valid_means_valid(context: HookContext, case: Case[Any]) -> bool:
     text = case.body.get("text")
     if text is not None and not _is_map(text):
         return False
-    return case.operation.label != "POST /api/train" or _decaying_epsilon_ends_below_its_start(
-        case.body
+    if case.operation.label.startswith("POST /api/train") and not (
+        _decaying_epsilon_ends_below_its_start(case.body)
+    ):
+        return False
+    rule = _CROSS_FIELD_RULES.get(case.operation.label)
+    return rule is None or rule(case.body)
+
+
+def _trace_starts_inside_the_run(body: Mapping[str, object]) -> bool:
+    # trace_from must name an episode of the run: below episodes, another field.
+    episodes, start = body.get("episodes", 500), body.get("trace_from", 0)
+    return not (isinstance(episodes, int | float) and isinstance(start, int | float)) or (
+        start < episodes
     )
+
+
+def _seeds_within_one_requests_budget(body: Mapping[str, object]) -> bool:
+    # seeds × episodes × the world's step cap (the map's own time limit when the request
+    # sets none) stays within MAX_ENV_STEPS: a product of fields and of the map chosen.
+    try:
+        spec = TrainSeedsIn.model_validate(dict(body))
+        world = worlds.world_from(spec)
+    except (ValidationError, RewardLabError):
+        return True  # the other checks judge such a body
+    return spec.seeds * spec.episodes * world.max_steps <= MAX_ENV_STEPS
+
+
+_CROSS_FIELD_RULES: dict[str, Callable[[Mapping[str, object]], bool]] = {
+    "POST /api/train/trace": _trace_starts_inside_the_run,
+    "POST /api/train/seeds": _seeds_within_one_requests_budget,
+}
+"""The endpoints' rules that compare fields with each other, which no JSON Schema keyword
+states; a schema-valid body breaking one is not valid data, so it is not sent as such."""
 
 
 def test_maps_drawn_for_the_format_are_valid() -> None:

@@ -11,9 +11,80 @@ from rewardlab.jsonable import jsonable
 from rewardlab.limits import FULL_RUN_MAX_STEPS, LONG_EPISODES_MAX_RUN, MAX_ENV_STEPS
 from rewardlab.web import worlds
 from rewardlab.web.errors import refusals
-from rewardlab.web.schemas import TrainIn, TrainOut
+from rewardlab.web.schemas import (
+    TraceIn,
+    TraceOut,
+    TrainIn,
+    TrainOut,
+    TrainSeedsIn,
+    TrainSeedsOut,
+)
 
 router = APIRouter(prefix="/api", tags=["train"])
+
+
+@router.post("/train", response_model=TrainOut, responses=refusals(400, 422))
+def train(spec: TrainIn) -> dict[str, Any]:
+    """Train a tabular learner; the answer is the run's one JSON form (``train --json``)."""
+    import rewardlab
+
+    world = worlds.world_from(spec)
+    _check_budget(spec.episodes, world.max_steps)
+    result = _run(rewardlab, world, spec, spec.seed, spec.trace)
+    payload: dict[str, Any] = jsonable(result.to_dict())
+    return payload
+
+
+@router.post("/train/trace", response_model=TraceOut, responses=refusals(400, 422))
+def train_trace(spec: TraceIn) -> dict[str, Any]:
+    """The same run's single updates from episode ``trace_from`` on (the update stepper)."""
+    import rewardlab
+
+    world = worlds.world_from(spec)
+    _check_budget(spec.episodes, world.max_steps)
+    if spec.trace_from >= spec.episodes:
+        raise ConfigError(
+            f"trace_from must be an episode of the run, 0 to {spec.episodes - 1}; "
+            f"got {spec.trace_from}",
+            field="trace_from",
+        )
+    result = _run(rewardlab, world, spec, spec.seed, spec.trace, spec.trace_from)
+    payload: dict[str, Any] = jsonable(
+        {
+            "trace_from": spec.trace_from,
+            "trace": result.trace,
+            "trace_q": None if result.trace_q is None else result.trace_q.tolist(),
+        }
+    )
+    return payload
+
+
+@router.post("/train/seeds", response_model=TrainSeedsOut, responses=refusals(400, 422))
+def train_seeds(spec: TrainSeedsIn) -> dict[str, Any]:
+    """The same run for ``seeds`` seeds from ``seed`` on: every seed's curve, for a mean ± band."""
+    import rewardlab
+
+    world = worlds.world_from(spec)
+    _check_budget(spec.episodes, world.max_steps)
+    _check_seed_budget(spec.seeds, spec.episodes, world.max_steps)
+    runs = []
+    seconds = 0.0
+    for seed in range(spec.seed, spec.seed + spec.seeds):
+        result = _run(rewardlab, world, spec, seed, 0)
+        seconds += result.seconds
+        summary = result.to_dict()
+        runs.append(
+            {
+                "seed": seed,
+                "returns": summary["returns"],
+                "success_rate": summary["evaluation"]["success_rate"],
+                "path_return": summary["rollout"]["total_reward"],
+            }
+        )
+    payload: dict[str, Any] = jsonable(
+        {"algo": spec.algo, "episodes": spec.episodes, "runs": runs, "seconds": seconds}
+    )
+    return payload
 
 
 def _check_budget(episodes: int, max_steps: int) -> None:
@@ -33,25 +104,33 @@ def _check_budget(episodes: int, max_steps: int) -> None:
         )
 
 
-@router.post("/train", response_model=TrainOut, responses=refusals(400, 422))
-def train(spec: TrainIn) -> dict[str, Any]:
-    """Train a tabular learner; the answer is the run's one JSON form (``train --json``)."""
-    import rewardlab
+def _check_seed_budget(seeds: int, episodes: int, max_steps: int) -> None:
+    """Refuse several seeds that together could run more than ``MAX_ENV_STEPS`` steps."""
+    budget = seeds * episodes * max_steps
+    if budget > MAX_ENV_STEPS:
+        raise ConfigError(
+            f"seeds × episodes × max_steps = {seeds} × {episodes} × {max_steps} = {budget:,} "
+            f"environment steps, more than the {MAX_ENV_STEPS:,} one request may run; "
+            f"lower episodes to {MAX_ENV_STEPS // (seeds * max_steps)}, use fewer seeds or "
+            "lower max_steps",
+            field="episodes",
+        )
 
-    world = worlds.world_from(spec)
-    _check_budget(spec.episodes, world.max_steps)
-    result = rewardlab.train(
+
+def _run(
+    rewardlab: Any, world: Any, spec: TrainIn, seed: int, trace: int, trace_from: int = 0
+) -> Any:
+    return rewardlab.train(
         world,
         algo=spec.algo,
         episodes=spec.episodes,
-        seed=spec.seed,
+        seed=seed,
         alpha=spec.alpha,
         gamma=spec.gamma,
         epsilon=spec.epsilon,
         schedule=spec.schedule,
         epsilon_min=spec.epsilon_min,
         temperature=spec.temperature,
-        trace=spec.trace,
+        trace=trace,
+        trace_from=trace_from,
     )
-    payload: dict[str, Any] = jsonable(result.to_dict())
-    return payload
