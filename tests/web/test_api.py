@@ -622,7 +622,7 @@ def test_several_seeds_share_one_requests_step_budget(client: TestClient) -> Non
     refused = client.post("/api/train/seeds", json={"map": "cliff", "episodes": 200, "seeds": 3})
     assert refused.status_code == 422 and refused.json()["field"] == "episodes"
     assert refused.json()["message"].startswith(
-        "3 seeds × episodes × max_steps = 3 × 200 × 1000 = 600,000 environment steps"
+        "seeds × episodes × max_steps = 3 × 200 × 1000 = 600,000 environment steps"
     )
     too_many = client.post("/api/train/seeds", json={"seeds": limits.MAX_SEEDS_WEB + 1})
     assert too_many.status_code == 422 and too_many.json()["field"] == "seeds"

@@ -18,7 +18,9 @@ BOUNDED = {
     for name in (
         "episodes",
         "seed",
+        "seeds",
         "trace",
+        "trace_from",
         "max_steps",
         "alpha",
         "gamma",
@@ -34,6 +36,8 @@ LENGTHS = {
     ("DesignIn", "text"): (1, limits.MAX_MAP_TEXT),
     ("SolveIn", "text"): (1, limits.MAX_MAP_TEXT),
     ("TrainIn", "text"): (1, limits.MAX_MAP_TEXT),
+    ("TraceIn", "text"): (1, limits.MAX_MAP_TEXT),
+    ("TrainSeedsIn", "text"): (1, limits.MAX_MAP_TEXT),
     ("DesignIn", "name"): (1, limits.NAME_LENGTH),
     ("CompileIn", "name"): (None, limits.NAME_LENGTH),
     ("GradeIn", "name"): (None, limits.NAME_LENGTH),
