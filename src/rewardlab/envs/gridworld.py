@@ -79,7 +79,9 @@ class GridWorld:
             ConfigError: a key that is no setting of a grid world, or no ``map`` text.
         """
         settings = {key: value for key, value in spec.items() if key not in ("kind", "map")}
-        refuse_unknown(settings, set(cls.__dataclass_fields__) - {"layout"}, "a grid world")
+        # dataclasses.fields leaves out ClassVars: KIND is no setting.
+        own = {f.name for f in dataclasses.fields(cls)} - {"layout"}
+        refuse_unknown(settings, own, "a grid world")
         if not isinstance(spec.get("map"), str):
             raise ConfigError("a grid world's spec needs its map text under 'map'", field="map")
         return cls.from_text(spec["map"], **settings)
@@ -158,6 +160,10 @@ class GridWorld:
 
     @cached_property
     def _mdp(self) -> TabularMDP:
+        return self._build_mdp()
+
+    def _build_mdp(self) -> TabularMDP:
+        # (Not the cached property itself: mutmut leaves decorated functions alone.)
         # Built with whole-array operations, one move direction at a time, so a
         # 1,000 × 1,000 grid takes well under a second instead of a Python loop per state.
         layout = self.layout

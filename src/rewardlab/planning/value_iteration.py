@@ -13,6 +13,9 @@ from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import ConfigError, ConvergenceError
 from rewardlab.planning.result import PlanResult, greedy_policy
 
+MAX_SWEEPS = 100_000
+"""How many sweeps the planners allow by default before raising ConvergenceError."""
+
 
 def check_gamma(gamma: float) -> float:
     """``gamma`` as a float in [0, 1], or a ConfigError naming it."""
@@ -30,7 +33,7 @@ def value_iteration(
     *,
     gamma: float = 0.9,
     tolerance: float = 1e-10,
-    max_iterations: int = 100_000,
+    max_iterations: int = MAX_SWEEPS,
 ) -> PlanResult:
     """Value iteration (Sutton & Barto §4.4): ``V(s) ← max_a Σ p [r + γ V(s')]`` until still.
 
@@ -155,14 +158,14 @@ def policy_evaluation(
     *,
     gamma: float = 0.9,
     tolerance: float = 1e-10,
-    max_iterations: int = 100_000,
+    max_iterations: int = MAX_SWEEPS,
 ) -> PlanResult:
     """Iterative policy evaluation (Sutton & Barto §4.1): ``V ← Σ_a π(a|s) Q(s,a)``.
 
     Args:
         model: a TabularMDP, rewardlab world, map name or Gymnasium env with a model.
-        policy: one action per state (−1 where it does not matter), or probabilities
-            shaped ``(n_states, n_actions)``.
+        policy: one action per state (−1 where it does not matter, as in a planner's
+            policy: read as action 0), or probabilities shaped ``(n_states, n_actions)``.
         gamma: discount factor in [0, 1].
         tolerance: stop once no value changes by more than this in a sweep.
         max_iterations: sweeps allowed before giving up.
@@ -207,7 +210,7 @@ def _policy_matrix(mdp: TabularMDP, policy: NDArray[Any]) -> NDArray[np.float64]
             field="policy",
         )
     actions = np.where(policy < 0, 0, policy).astype(np.int64)
-    if actions.max(initial=0) >= n_actions:
+    if actions.max() >= n_actions:  # a TabularMDP has at least one state
         raise ConfigError(f"policy names action {actions.max()}, but there are {n_actions}")
     matrix = np.zeros((n_states, n_actions))
     matrix[np.arange(n_states), actions] = 1.0
