@@ -80,9 +80,13 @@ def table(base: Path, equivalent_path: Path, modules: list[str]) -> int:
     survivors: list[tuple[str, str, str]] = []
     problems: list[str] = []
     used: set[str] = set()
+    prefixes: list[str] = []
     for module in modules:
         work = base / module
         metas = sorted((work / "mutants").rglob("*.py.meta"))
+        for meta in metas:
+            dotted = str(meta.relative_to(work / "mutants" / "src"))[: -len(".py.meta")]
+            prefixes.append(dotted.replace("/", ".") + ".")
         if not metas:
             rows.append((module, None))
             continue
@@ -111,8 +115,7 @@ def table(base: Path, equivalent_path: Path, modules: list[str]) -> int:
         rows.append((module, (counts["killed"], counts["survived"], no_change, seconds)))
     _print_table(rows)
     for name in sorted(set(equivalent) - used):
-        module_of = name.split(".")[2] if name.count(".") > 2 else ""
-        if any(module_of.startswith(m[:4]) for m in modules):
+        if any(name.startswith(prefix) for prefix in prefixes):
             problems.append(f"{name} is listed but is no mutant of this run")
     if survivors:
         print("\nSurvivors (each one's diff is in MUTATION_DIR/<module>/survivors.diff):")

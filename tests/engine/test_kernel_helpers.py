@@ -133,6 +133,13 @@ def test_softmax_picks_actions_with_the_softmax_probabilities(temperature: float
     np.testing.assert_allclose(counts / len(grid), softmax(row, temperature), atol=2 / 4000)
 
 
+def test_a_uniform_on_a_softmax_boundary_picks_the_next_action() -> None:
+    # Two equal values: weights 1 and 1, total 2; u = 0.5 lands exactly on 1, the first
+    # boundary, and goes past it, as draw_outcome's u ≥ cumulative probability does.
+    assert pick_action([0.0, 0.0], 0, 2, 0.0, True, 1.0, [0.5], 0) == (1, 0, 1)
+    assert pick_action([0.0, 0.0], 0, 2, 0.0, True, 1.0, [0.4999], 0) == (0, 0, 1)
+
+
 def test_softmax_takes_the_last_action_when_rounding_leaves_u_above_the_total() -> None:
     action, explored, at = pick_action([0.0, 0.0], 0, 2, 0.0, True, 1.0, [1.0], 0)
     assert (action, explored, at) == (1, 0, 1)
@@ -158,6 +165,15 @@ def test_expected_value_under_softmax_is_the_softmax_average(temperature: float)
     expected = float(softmax(row, temperature) @ np.array(row))
     got = expected_value(q, 1, 3, 0.0, True, temperature)
     assert got == pytest.approx(expected, rel=1e-12)
+
+
+def test_softmax_stays_exact_for_values_too_large_to_exponentiate() -> None:
+    # exp(800) overflows; the kernel subtracts the best value first, as the formula allows.
+    q = [800.0, 799.0, 790.0]
+    probs = softmax([0.0, -1.0, -10.0], 1.0)  # the same probabilities, shifted by 800
+    assert expected_value(q, 0, 3, 0.0, True, 1.0) == pytest.approx(float(probs @ q), rel=1e-12)
+    assert pick_action(q, 0, 3, 0.0, True, 1.0, [0.5], 0) == (0, 0, 1)
+    assert pick_action(q, 0, 3, 0.0, True, 1.0, [0.99], 0) == (1, 1, 1)
 
 
 @pytest.mark.parametrize("epsilon", [0.0, 0.2, 1.0])
@@ -214,21 +230,37 @@ def test_expected_sarsa_targets_the_policy_average() -> None:
 @pytest.mark.parametrize(("coin", "table"), [(0.49, "A"), (0.5, "B")])
 def test_double_q_updates_the_table_its_coin_picks(coin: float, table: str) -> None:
     n_pairs = 4  # 2 states × 2 actions; tables A, B and their sum
-    a_table = [0.0, 0.0, 1.0, 2.0]
-    b_table = [0.0, 0.0, 5.0, 3.0]
+    a_table = [0.0, 0.25, 1.0, 2.0]
+    b_table = [0.0, 0.75, 5.0, 3.0]
     q = a_table + b_table + [x + y for x, y in zip(a_table, b_table, strict=True)]
     # The updating table picks the best next action of state 1, the other one values it.
     best, other = (a_table, b_table) if table == "A" else (b_table, a_table)
     best_next = int(np.argmax(best[2:4]))
     future = other[2 + best_next]
-    result = td_update(DOUBLE_Q, q, n_pairs, 0, 1.0, False, 2, 2, 0.0, False, 1.0, 0.5, 0.9,
+    # Update pair 1 (state 0, action 1) after reward 1.
+    result = td_update(DOUBLE_Q, q, n_pairs, 1, 1.0, False, 2, 2, 0.0, False, 1.0, 0.5, 0.9,
                        [coin], 0)  # fmt: skip
     target = 1.0 + 0.9 * future
-    new = 0.0 + 0.5 * target
-    assert result == (0.0, future, target, new, -1, 0, 1)
-    offset = 0 if table == "A" else n_pairs
-    assert q[offset] == new and q[n_pairs - offset] == 0.0
-    assert q[2 * n_pairs] == new  # the sum table follows
+    old = best[1]
+    new = old + 0.5 * (target - old)
+    assert result == (old, future, target, new, -1, 0, 1)
+    updated, kept = (q[1], q[n_pairs + 1]) if table == "A" else (q[n_pairs + 1], q[1])
+    assert (updated, kept) == (new, other[1])
+    assert q[2 * n_pairs + 1] == new + other[1]  # the sum table follows
+    assert q[2 * n_pairs : 2 * n_pairs + 4] == [0.0, new + other[1], 6.0, 5.0]
+
+
+def test_sarsa_and_expected_sarsa_follow_softmax_when_it_is_the_policy() -> None:
+    # State 1's row is (0.5, −1): at τ = 1 softmax picks action 1 for u ≥ 0.8176, where
+    # ε-greedy with ε = 0 would take action 0.
+    probs = softmax([0.5, -1.0], 1.0)
+    assert probs[0] < 0.9
+    sarsa = td_update(SARSA, list(Q_TABLE), 6, 0, 1.0, False, 2, 2, 0.0, True, 1.0, 0.5, 0.9,
+                      [0.9], 0)  # fmt: skip
+    assert sarsa[1] == -1.0 and sarsa[4:] == (1, 1, 1)
+    expected = td_update(EXPECTED_SARSA, list(Q_TABLE), 6, 0, 1.0, False, 2, 2, 0.0, True, 1.0,
+                         0.5, 0.9, [0.9], 0)  # fmt: skip
+    assert expected[1] == pytest.approx(float(probs @ [0.5, -1.0]), rel=1e-12)
 
 
 # ---------------------------------------------------------------- top_up

@@ -25,7 +25,7 @@ from rewardlab.agents.result import TrainResult
 from rewardlab.agents.runner import run_td, training_rng
 from rewardlab.engine.arrays import world_arrays
 from rewardlab.envs.convert import as_mdp
-from rewardlab.envs.mdp import TabularMDP
+from rewardlab.envs.mdp import Event, TabularMDP
 
 
 def binomial_tolerance(p: float, n: int) -> float:
@@ -92,13 +92,16 @@ SLIP = [0.5, 0.3, 0.2]
 GOALS = [False, True, False]
 
 
-def test_each_outcome_is_the_one_its_uniform_picks() -> None:
+@pytest.mark.parametrize(
+    ("probs", "goals"), [(SLIP, GOALS), ([0.7, 0.3], [False, True])], ids=["three", "two"]
+)
+def test_each_outcome_is_the_one_its_uniform_picks(probs: list[float], goals: list[bool]) -> None:
     # Per episode: the ε test, then the outcome (one action, fixed start, no other draw).
     # 3000 episodes use 6000 uniforms, so the run refills its block of 4096 once on the way.
     episodes = 3000
-    result = run(one_step_world(SLIP, GOALS), episodes, seed=11)
+    result = run(one_step_world(probs, goals), episodes, seed=11)
     uniforms = training_rng(11).random(2 * episodes)
-    expected = np.searchsorted(np.cumsum(SLIP), uniforms[1::2], side="right")
+    expected = np.searchsorted(np.cumsum(probs), uniforms[1::2], side="right")
     np.testing.assert_array_equal(result.returns, expected + 1.0)
     np.testing.assert_array_equal([r["next_state"] for r in result.trace], expected + 1)
     np.testing.assert_array_equal([r["reward"] for r in result.trace], expected + 1.0)
@@ -201,3 +204,37 @@ def test_success_is_exactly_reaching_the_goal_within_the_limit() -> None:
     assert 0 < reached.sum() < 600
     np.testing.assert_array_equal(result.successes, reached)
     np.testing.assert_array_equal(result.lengths, np.full(600, 4))
+
+
+def test_the_trace_numbers_the_steps_and_says_what_each_one_did() -> None:
+    # ε = 0.5 on the slippery chapter map: walls, danger, slips and the goal all happen.
+    mdp = rl.load_map("chapter", slip=0.2).mdp()
+    config = TDConfig(episodes=30, epsilon=0.5, max_steps=40)
+    result = run_td(learner("q_learning"), mdp, config, seed=6, backend="python", trace=2000)
+    trace = result.trace
+    assert len(trace) == result.steps < 2000  # every update fits
+    episodes = np.array([r["episode"] for r in trace])
+    np.testing.assert_array_equal(episodes, np.repeat(np.arange(30), result.lengths))
+    steps = np.array([r["step"] for r in trace])
+    np.testing.assert_array_equal(steps, np.concatenate([np.arange(n) for n in result.lengths]))
+    ended = np.array([r["terminated"] for r in trace])
+    last = np.cumsum(result.lengths) - 1
+    np.testing.assert_array_equal(ended[last], result.lengths < 40)
+    assert ended.sum() == (result.lengths < 40).sum()  # only an episode's last step ends it
+    explored = np.array([r["explored"] for r in trace])
+    np.testing.assert_array_equal(np.add.reduceat(explored, last - result.lengths + 1),
+                                  result.explored)  # fmt: skip
+    assert 0 < explored.sum() < len(trace)
+    events = set()
+    for r in trace:
+        s, a = r["state"], r["action"]
+        # The outcomes this step can have been: same next state and reward.
+        same = (mdp.next_state[s, a] == r["next_state"]) & (mdp.reward[s, a] == r["reward"])
+        labels = {Event(int(e)).label for e in mdp.event[s, a][same & (mdp.prob[s, a] > 0)]}  # type: ignore[index]
+        assert r["event"] in labels
+        events.add(r["event"])
+    assert events == {"move", "wall", "danger", "goal"}
+    # Some slips had another event than the intended move would have had: the trace
+    # names the outcome that happened (k > 0), not the intended one.
+    intended = [Event(int(mdp.event[r["state"], r["action"], 0])).label for r in trace]  # type: ignore[index]
+    assert any(r["event"] != label for r, label in zip(trace, intended, strict=True))

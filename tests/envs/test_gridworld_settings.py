@@ -168,3 +168,42 @@ def test_render_cell_and_rows() -> None:
     assert world.render() == world.draw(robot=0) == "🤖 ⬜ ⚠️\n🧱 ⬜ 🏁\n"
     assert world.render(4) == world.draw(robot=4) == "🚪 ⬜ ⚠️\n🧱 🤖 🏁\n"
     assert world.draw(robot=1, policy=[1, 2, None, None, 1, None]) == "→  🤖 ⚠️\n🧱 →  🏁\n"
+
+
+def test_a_bad_choice_is_refused_naming_its_setting() -> None:
+    for setting, choices in (
+        ("shaping", "none, closer, potential"),
+        ("danger", "continue, end, restart"),
+    ):
+        with pytest.raises(rl.ConfigError) as caught:
+            tiny(**{setting: "sideways"})
+        assert str(caught.value) == f"{setting} must be one of {choices}; got 'sideways'"
+        assert caught.value.field == setting
+
+
+def test_the_mdp_arrays_have_their_documented_dtypes() -> None:
+    mdp = tiny(slip=0.2).mdp()
+    assert mdp.next_state.dtype == np.int64
+    assert mdp.prob.dtype == mdp.reward.dtype == np.float64
+    assert mdp.terminated.dtype == mdp.goal.dtype == np.bool_
+    assert mdp.event.dtype == np.int8  # type: ignore[union-attr]
+    assert mdp.slipped.dtype == mdp.terminal.dtype == mdp.blocked.dtype == np.bool_  # type: ignore[union-attr]
+    assert mdp.slipped[0, :, 1:].all() and not mdp.slipped[0, :, 0].any()  # type: ignore[union-attr]
+
+
+@pytest.mark.parametrize("shaping", ["closer", "potential"])
+def test_cells_cut_off_from_every_goal_earn_no_shaping(shaping: str) -> None:
+    # The bottom row cannot reach the goal (no distance): its moves pay what they would
+    # without shaping, −1 a move and −5 into a wall or the edge (up is the wall row).
+    mdp = rl.GridWorld.from_text("S . G\n# # #\n. . .", shaping=shaping).mdp()
+    np.testing.assert_array_equal(
+        mdp.reward[6:9, :, 0], [[-5, -1, -5, -5], [-5, -1, -5, -1], [-5, -5, -5, -1]]
+    )
+
+
+def test_potential_shaping_gives_an_ending_danger_cell_potential_zero() -> None:
+    # S X G with danger that ends: Φ = −distance, Φ(S) = −2, and Φ = 0 after any ending
+    # step, so S → X pays −10 + 0.9·0 − (−2) = −8 (not −10 + 0.9·(−1) + 2).
+    world = rl.GridWorld.from_text("S X G", shaping="potential", danger="end", shaping_gamma=0.9)
+    assert world.mdp().reward[0, 1, 0] == pytest.approx(-8.0, abs=1e-12)
+    assert world.mdp().terminated[0, 1, 0]

@@ -294,7 +294,7 @@ def td_update(
         # Double Q: this table picks the best next action, the other one values it.
         best_next, at = pick_greedy(q, table + next_base, n_actions, buf, at)
         future = q[n_pairs - table + next_base + best_next]
-    target = r if ended else r + gamma * future
+    target = r + gamma * future  # future is 0.0 after a terminal step, so this is r
     old = q[table + index]
     new = old + alpha * (target - old)
     q[table + index] = new

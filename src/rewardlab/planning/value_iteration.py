@@ -209,7 +209,7 @@ def _policy_matrix(mdp: TabularMDP, policy: NDArray[Any]) -> NDArray[np.float64]
             f"got {policy.shape}",
             field="policy",
         )
-    actions = np.where(policy < 0, 0, policy).astype(np.int64)
+    actions = np.maximum(policy, 0).astype(np.int64)  # −1 (nothing to decide) is action 0
     if actions.max() >= n_actions:  # a TabularMDP has at least one state
         raise ConfigError(f"policy names action {actions.max()}, but there are {n_actions}")
     matrix = np.zeros((n_states, n_actions))
