@@ -11,11 +11,13 @@
 # shared). The settings every module shares are [tool.mutmut] in pyproject.toml; the script
 # adds each module's only_mutate and pytest_add_cli_args_test_selection to the copy's.
 #
-# It ends with a table: module | mutants | killed | survived | score | score without the
-# no-change mutants, which scripts/mutation-equivalent.txt lists with the mutated line and a
-# reason each; a listed mutant whose line no longer matches is reported and not subtracted.
-# The survivors are listed after the table (`mutmut show NAME` in MUTATION_DIR/<module>
-# prints one). PYTHON picks the interpreter (default .venv/bin/python).
+# It ends with a table: module | mutants | killed (and how many of those by timeout) |
+# survived | score | score without the no-change mutants, which
+# scripts/mutation-equivalent.txt lists with the mutated line and a reason each (a listed
+# mutant whose line no longer matches is reported, not subtracted). The other survivors
+# are listed after it, their diffs in MUTATION_DIR/<module>/survivors.diff. PYTHON picks
+# the interpreter (default .venv/bin/python). About 12 minutes with MUTATION_CHILDREN=2,
+# twice that with 1, on this 2-core machine.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 python="${PYTHON:-$root/.venv/bin/python}"

@@ -99,6 +99,7 @@ def table(base: Path, equivalent_path: Path, modules: list[str]) -> int:
             for name, code in sorted(exit_codes.items(), key=lambda item: _natural(item[0])):
                 status = status_by_exit_code[code]
                 counts["killed" if status in KILLED else "survived"] += 1
+                counts["timeout"] += status == "timeout"
                 if name in equivalent:
                     used.add(name)
                     line, _reason = equivalent[name]
@@ -112,7 +113,8 @@ def table(base: Path, equivalent_path: Path, modules: list[str]) -> int:
                 elif status not in KILLED:
                     survivors.append((module, name, status))
         _write_survivor_diffs(work, [s for s in survivors if s[0] == module], metas)
-        rows.append((module, (counts["killed"], counts["survived"], no_change, seconds)))
+        numbers = (counts["killed"], counts["timeout"], counts["survived"], no_change, seconds)
+        rows.append((module, numbers))
     _print_table(rows)
     for name in sorted(set(equivalent) - used):
         if any(name.startswith(prefix) for prefix in prefixes):
@@ -157,11 +159,12 @@ def _natural(name: str) -> tuple[str, int]:
     return (stem, int(number)) if number.isdigit() else (name, 0)
 
 
-def _print_table(rows: list[tuple[str, tuple[int, int, int, str] | None]]) -> None:
+def _print_table(rows: list[tuple[str, tuple[int, int, int, int, str] | None]]) -> None:
     header = (
         "module",
         "mutants",
         "killed",
+        "of which timeouts",
         "survived",
         "score",
         "no-change",
@@ -171,15 +174,16 @@ def _print_table(rows: list[tuple[str, tuple[int, int, int, str] | None]]) -> No
     lines = [header]
     for module, numbers in rows:
         if numbers is None:
-            lines.append((module, "-", "-", "-", "not run", "-", "-", "-"))
+            lines.append((module, "-", "-", "-", "-", "not run", "-", "-", "-"))
             continue
-        killed, survived, no_change, seconds = numbers
+        killed, timeouts, survived, no_change, seconds = numbers
         total = killed + survived
         lines.append(
             (
                 module,
                 str(total),
                 str(killed),
+                str(timeouts),
                 str(survived),
                 _percent(killed, total),
                 str(no_change),
