@@ -1,4 +1,4 @@
-"""The public surface DESIGN.md promises, and nothing that merely leaks."""
+"""The public surface (docs/architecture.md, "Public surface"), and nothing that merely leaks."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 import rewardlab
 
-DESIGN_NAMES = {
+PUBLIC_NAMES = {
     "GridWorld",
     "LineWorld",
     "Rewards",
@@ -23,7 +23,7 @@ DESIGN_NAMES = {
 
 
 def test_all_lists_the_design_names_and_each_resolves() -> None:
-    assert set(rewardlab.__all__) >= DESIGN_NAMES
+    assert set(rewardlab.__all__) >= PUBLIC_NAMES
     for name in rewardlab.__all__:
         assert getattr(rewardlab, name) is not None
     public = {n for n in vars(rewardlab) if not n.startswith("_")}
@@ -139,7 +139,7 @@ def test_every_public_name_resolves_lazily_in_a_fresh_process() -> None:
     )
     lines = run_python(probe)
     assert lines[0] == "[]"
-    assert lines[1] == "GridWorld rewardlab.agents.train"
+    assert lines[1] == "GridWorld rewardlab.agents.training"
     assert lines[2] in {str(int(a)) for a in rewardlab.Action}
     assert lines[3] == "True"
 
@@ -152,4 +152,15 @@ def test_dir_lists_every_public_name_before_any_is_loaded() -> None:
 
 def test_an_unknown_name_is_an_attribute_error() -> None:
     with pytest.raises(AttributeError, match="has no attribute 'no_such_name'"):
-        _ = rewardlab.no_such_name  # type: ignore[attr-defined]
+        _ = rewardlab.no_such_name
+
+
+def test_train_is_the_function_whatever_was_imported_first() -> None:
+    # The learners load lazily; a submodule named like the function would shadow it as
+    # soon as anything imported the submodule first (the web router then called a module).
+    probe = (
+        "import rewardlab.agents.training, rewardlab.agents.runner, rewardlab\n"
+        "from rewardlab.agents import train\n"
+        "print(callable(rewardlab.train), callable(train), train is rewardlab.train)"
+    )
+    assert run_python(probe) == ["True True True"]

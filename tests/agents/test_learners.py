@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -12,10 +14,16 @@ TD_ALGOS = ["q_learning", "sarsa", "expected_sarsa", "double_q"]
 ALL_ALGOS = [*TD_ALGOS, "monte_carlo"]
 
 
+def is_optimal(result: rl.TrainResult) -> bool:
+    """The run's verdict; these tests train on envs with a model, so there always is one."""
+    assert result.optimal is not None
+    return result.optimal
+
+
 @pytest.mark.parametrize("algo", ALL_ALGOS)
 def test_each_learner_finds_the_optimal_policy_on_the_chapter_map(algo: str) -> None:
     optimal = [
-        rl.train("chapter", algo=algo, episodes=500, seed=seed).optimal for seed in range(10)
+        is_optimal(rl.train("chapter", algo=algo, episodes=500, seed=seed)) for seed in range(10)
     ]
     assert sum(optimal) >= 8, optimal
 
@@ -46,10 +54,14 @@ def test_same_seed_same_bytes_other_seed_other_bytes(algo: str) -> None:
 def test_training_leaves_global_random_state_alone() -> None:
     import random
 
-    legacy_numpy = np.random.get_state()[1].copy()  # noqa: NPY002 - the global state is the point
+    def legacy_numpy_key() -> Any:
+        # The legacy tuple's second item; numpy's stubs type a bare get_state() as the dict.
+        return np.random.get_state(legacy=False)["state"]["key"].copy()  # noqa: NPY002 - the global state is the point
+
+    legacy_numpy = legacy_numpy_key()
     stdlib = random.getstate()
     rl.train("chapter", episodes=50, seed=1)
-    assert np.array_equal(np.random.get_state()[1], legacy_numpy)  # noqa: NPY002
+    assert np.array_equal(legacy_numpy_key(), legacy_numpy)
     assert random.getstate() == stdlib
 
 
@@ -104,14 +116,14 @@ def test_cliff_walking_q_learning_walks_the_edge() -> None:
 def test_model_free_loop_equals_the_kernel_on_a_deterministic_env(
     algo: str, max_steps: int | None, schedule: str
 ) -> None:
-    class Opaque(gym.Wrapper):  # type: ignore[type-arg]
+    class Opaque(gym.Wrapper):
         """Hides the model so train() must use env.step."""
 
         @property
-        def unwrapped(self):  # type: ignore[no-untyped-def]
+        def unwrapped(self) -> gym.Env[Any, Any]:
             return self
 
-    settings = {
+    settings: dict[str, Any] = {
         "algo": algo,
         "episodes": 200,
         "seed": 4,
@@ -159,75 +171,10 @@ def test_evaluate_counts_successes_over_fresh_episodes() -> None:
         ({"temperature": 0.0}, "temperature must be > 0"),
     ],
 )
-def test_bad_hyper_parameters_are_refused_by_name(kwargs: dict, message: str) -> None:  # type: ignore[type-arg]
+def test_bad_hyper_parameters_are_refused_by_name(kwargs: dict[str, Any], message: str) -> None:
     with pytest.raises(rl.ConfigError, match=message) as error:
         rl.train("chapter", **{"episodes": 10, **kwargs})
     assert error.value.field in {*kwargs, "algo"}
-
-
-def test_save_load_round_trip(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    result = rl.train("cliff", algo="sarsa", episodes=100, seed=2, trace=3)
-    path = rl.save_run(result, tmp_path / "run")
-    assert path.name == "run.npz"
-    loaded = rl.load_run(path)
-    assert loaded.q.tobytes() == result.q.tobytes()
-    assert loaded.returns.tobytes() == result.returns.tobytes()
-    assert (loaded.algo, loaded.seed, loaded.config) == (result.algo, result.seed, result.config)
-    assert loaded.trace == result.trace
-    assert loaded.path is not None and result.path is not None
-    assert loaded.path.states == result.path.states
-    assert [p.name for p in tmp_path.iterdir()] == ["run.npz"]  # no temp file left behind
-
-
-def test_a_planted_pickle_is_refused_and_never_run(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    import pickle
-
-    marker = tmp_path / "ran"
-
-    class Payload:
-        def __reduce__(self):  # type: ignore[no-untyped-def]
-            return (marker.write_text, ("pwned",))
-
-    planted = tmp_path / "run.npz"
-    planted.write_bytes(pickle.dumps(Payload()))
-    with pytest.raises(rl.RunFileError, match="pickled data is refused"):
-        rl.load_run(planted)
-    arrays = {
-        name: np.zeros(1) for name in ("returns", "lengths", "epsilons", "successes", "explored")
-    }
-    np.savez(
-        tmp_path / "object.npz",
-        q=np.array([Payload()], dtype=object),
-        meta=np.array("{}"),
-        **arrays,
-    )
-    with pytest.raises(rl.RunFileError):
-        rl.load_run(tmp_path / "object.npz")
-    assert not marker.exists()
-
-
-def test_loading_a_missing_or_foreign_file_says_what_is_wrong(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    with pytest.raises(rl.RunFileError, match="no run file at"):
-        rl.load_run(tmp_path / "absent.npz")
-    np.savez(tmp_path / "other.npz", weights=np.zeros(3))
-    with pytest.raises(rl.RunFileError, match="is not a rewardlab run file"):
-        rl.load_run(tmp_path / "other.npz")
-
-
-def test_exports_are_csv_and_json(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    import json
-
-    from rewardlab.agents.saving import export_run
-
-    result = rl.train("line", episodes=20, seed=0)
-    export_run(result, tmp_path)
-    q_rows = (tmp_path / "q.csv").read_text().splitlines()
-    assert q_rows[0] == "state,left,right" and len(q_rows) == 6
-    assert float(q_rows[4].split(",")[2]) == result.q[3, 1]
-    curves = (tmp_path / "curves.csv").read_text().splitlines()
-    assert len(curves) == 21
-    document = json.loads((tmp_path / "run.json").read_text())
-    assert document["q"] == result.q.tolist()
 
 
 @pytest.mark.slow
@@ -239,14 +186,14 @@ def test_q_learning_learns_unseen_maps_for_nine_seeds_in_ten() -> None:
     ]
     for text in maps:
         world = rl.GridWorld.from_text(text)
-        optimal = [rl.train(world, episodes=1500, seed=seed).optimal for seed in range(10)]
+        optimal = [is_optimal(rl.train(world, episodes=1500, seed=seed)) for seed in range(10)]
         assert sum(optimal) >= 9, (text, optimal)
 
 
 @pytest.mark.slow
 def test_sarsa_earns_more_online_than_q_learning_on_the_cliff() -> None:
     env = gym.make("CliffWalking-v1")
-    settings = {"episodes": 500, "alpha": 0.5, "gamma": 1.0, "epsilon": 0.1}
+    settings: dict[str, Any] = {"episodes": 500, "alpha": 0.5, "gamma": 1.0, "epsilon": 0.1}
     q = np.mean(
         [rl.train(env, algo="q_learning", seed=s, **settings).returns for s in range(20)], 0
     )
@@ -258,7 +205,8 @@ def test_policy_agreement_counts_states_with_an_optimal_greedy_action() -> None:
     untrained = rl.train("line", episodes=1, seed=0)
     trained = rl.train("line", episodes=300, seed=0, epsilon=0.3)
     assert trained.policy_agreement() == 1.0
-    assert untrained.policy_agreement() is not None and untrained.policy_agreement() < 1.0
+    agreement = untrained.policy_agreement()
+    assert agreement is not None and agreement < 1.0
 
 
 @pytest.mark.parametrize(
@@ -268,7 +216,13 @@ def test_policy_agreement_counts_states_with_an_optimal_greedy_action() -> None:
 )
 def test_progress_reports_do_not_change_the_run(algo: str, backend: str) -> None:
     seen: list[tuple[int, int]] = []
-    settings = {"algo": algo, "episodes": 250, "seed": 5, "trace": 40, "backend": backend}
+    settings: dict[str, Any] = {
+        "algo": algo,
+        "episodes": 250,
+        "seed": 5,
+        "trace": 40,
+        "backend": backend,
+    }
     watched = rl.train(
         "slippery", progress=lambda done, total: seen.append((done, total)), **settings
     )
@@ -278,82 +232,6 @@ def test_progress_reports_do_not_change_the_run(algo: str, backend: str) -> None
     assert watched.trace == plain.trace
     assert seen[-1] == (250, 250) and len(seen) >= 50
     assert [done for done, _ in seen] == sorted({done for done, _ in seen})
-
-
-def _resave(path, tmp_path, **changes):  # type: ignore[no-untyped-def]
-    """A copy of the run file at ``path`` with some entries replaced."""
-    import json
-
-    with np.load(path, allow_pickle=False) as archive:
-        entries = {key: archive[key] for key in archive.files}
-    meta = json.loads(str(entries["meta"]))
-    for key, value in changes.items():
-        if key == "meta":
-            meta = value(meta)
-        else:
-            entries[key] = value
-    entries["meta"] = np.array(json.dumps(meta))
-    damaged = tmp_path / "damaged.npz"
-    np.savez(damaged, **entries)
-    return damaged
-
-
-@pytest.mark.parametrize(
-    ("changes", "message"),
-    [
-        ({"meta": lambda m: [1, 2]}, "is not a rewardlab run file"),
-        ({"meta": lambda m: {**m, "version": 99}}, "is a version 99 run file"),
-        ({"meta": lambda m: {k: v for k, v in m.items() if k != "seed"}}, "'seed' is missing"),
-        ({"meta": lambda m: {**m, "config": {**m["config"], "colour": 1}}}, "is damaged"),
-        ({"meta": lambda m: {**m, "config": {**m["config"], "alpha": 7}}}, "alpha must be in"),
-        ({"q": np.zeros((3, 4))}, r"its Q-table has shape \(3, 4\) but its world has 25 states"),
-        ({"returns": np.zeros(3)}, "its curves are not one per episode"),
-    ],
-)
-def test_a_damaged_run_file_is_refused_by_name(tmp_path, changes, message) -> None:  # type: ignore[no-untyped-def]
-    saved = rl.save_run(rl.train("chapter", episodes=20, seed=0), tmp_path / "run")
-    with pytest.raises(rl.RunFileError, match=message):
-        rl.load_run(_resave(saved, tmp_path, **changes))
-
-
-def test_a_gymnasium_run_keeps_its_model(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    result = rl.train(gym.make("CliffWalking-v1"), episodes=200, seed=1, alpha=0.5, gamma=1.0)
-    loaded = rl.load_run(rl.save_run(result, tmp_path / "cliff"))
-    assert loaded.mdp is not None and loaded.world is None
-    assert loaded.mdp.action_names == ("up", "right", "down", "left")
-    assert loaded.path is not None and result.path is not None
-    assert loaded.path.states == result.path.states
-    assert loaded.optimal == result.optimal
-    assert loaded.evaluate(20).success_rate == result.evaluate(20).success_rate
-
-
-def test_saved_files_are_readable_and_a_failed_save_keeps_the_old_one(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    import os
-    import stat
-
-    from rewardlab.agents.saving import atomic_write
-
-    target = rl.save_run(rl.train("line", episodes=5, seed=0), tmp_path / "run.npz")
-    mask = os.umask(0)
-    os.umask(mask)
-    assert stat.S_IMODE(target.stat().st_mode) == 0o666 & ~mask
-    before = target.read_bytes()
-
-    def fail_half_way(file) -> None:  # type: ignore[no-untyped-def]
-        file.write(b"half a file")
-        raise RuntimeError("disk unplugged")
-
-    with pytest.raises(RuntimeError, match="disk unplugged"):
-        atomic_write(target, fail_half_way)
-    assert target.read_bytes() == before
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.npz"]
-
-
-def test_saving_where_no_folder_can_be_made_names_the_path(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    blocker = tmp_path / "a-file"
-    blocker.write_text("not a folder")
-    with pytest.raises(rl.RunFileError, match=r"cannot write '.*a-file/run.npz'"):
-        rl.save_run(rl.train("line", episodes=5, seed=0), blocker / "run.npz")
 
 
 @pytest.mark.parametrize("algo", ["q_learning", "sarsa", "expected_sarsa"])

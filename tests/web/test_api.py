@@ -3,16 +3,25 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
 
-from rewardlab.envs.maps import map_names
+import rewardlab
+from rewardlab import limits
+from rewardlab.agents.config import SCHEDULES
+from rewardlab.agents.learners import ALGORITHMS, LEARNERS
+from rewardlab.envs.maps import load_map, map_names
+from rewardlab.envs.mdp import SLIP_PREFIX, Event
+from rewardlab.jsonable import jsonable
+from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG, QUESTIONS, served
+from rewardlab.planning import value_iteration
 from rewardlab.web import Settings, create_app
 
 UP, RIGHT, DOWN, LEFT = range(4)
-# One right option per question of the chapter's quiz, in order (q1 … q10).
-RIGHT_ANSWERS = [0, 1, 0, 0, 0, 0, 0, 2, 0, 0]
+# The right option of each question of the chapter's quiz, in order (q1 … q10).
+RIGHT_ANSWERS = [q.answer for q in QUESTIONS]
 
 
 def test_the_map_list_names_every_builtin_map(client: TestClient) -> None:
@@ -143,8 +152,9 @@ def test_solve_gives_the_exact_chapter_values(client: TestClient) -> None:
     # Eight moves: seven at −1, then +10; the start's value discounts them by γ.
     expected = sum(-(0.9**t) for t in range(7)) + 10 * 0.9**7
     assert body["v"][0] == pytest.approx(expected)
-    assert body["path"]["reached_goal"] and body["path"]["steps"] == 8
-    assert body["path"]["total_reward"] == 3.0
+    assert body["path"] == [0, 1, 2, 3, 4, 9, 14, 19, 24]
+    assert body["rollout"]["reached_goal"] and body["rollout"]["steps"] == 8
+    assert body["rollout"]["total_reward"] == 3.0
     assert body["policy"][24] is None
 
 
@@ -154,35 +164,77 @@ def test_solve_refuses_slip_on_the_line_world(client: TestClient) -> None:
 
 
 def test_the_quiz_is_the_chapters_ten_questions_without_answers(client: TestClient) -> None:
-    body = client.get("/api/quiz").json()
+    body = client.get("/api/quiz", params={"attempt": 3}).json()
     questions = body["questions"]
+    assert body["attempt"] == 3
     assert [q["id"] for q in questions] == [f"q{i}" for i in range(1, 11)]
     assert questions[0]["text"] == "Reinforcement Learning learns through rewards and penalties."
-    assert questions[0]["options"] == ["True", "False"]
+    assert questions[0]["options"] == [
+        {"id": "true", "text": "True"},
+        {"id": "false", "text": "False"},
+    ]
     assert len(questions[1]["options"]) == 4
     assert all(set(q) == {"id", "text", "options"} for q in questions)
+    assert all(set(o) == {"id", "text"} for q in questions for o in q["options"])
     assert body["marks"] == {"right": 1.0, "wrong": -0.5, "blank": 0.0}
 
 
+def test_an_attempt_number_fixes_the_order_of_the_options(client: TestClient) -> None:
+    picked = client.get("/api/quiz").json()
+    again = client.get("/api/quiz", params={"attempt": picked["attempt"]}).json()
+    assert again == picked
+    expected = [[o.id for o in q.options] for q in served(picked["attempt"])]
+    assert [[o["id"] for o in q["options"]] for q in picked["questions"]] == expected
+    orders = {
+        tuple(
+            o["id"] for o in client.get(f"/api/quiz?attempt={n}").json()["questions"][1]["options"]
+        )
+        for n in range(8)
+    }
+    assert len(orders) > 1
+
+
+@pytest.mark.parametrize("attempt", ["-1", str(limits.MAX_SEED + 1), "1.5", "two"])
+def test_an_attempt_number_out_of_range_is_refused(client: TestClient, attempt: str) -> None:
+    response = client.get("/api/quiz", params={"attempt": attempt})
+    assert response.status_code == 422 and response.json()["field"] == "attempt"
+
+
 def test_six_right_two_wrong_two_blank_scores_five(client: TestClient) -> None:
-    answers: dict[str, int | None] = {}
+    answers: dict[str, str | None] = {}
     for index, right in enumerate(RIGHT_ANSWERS[:6]):
         answers[f"q{index + 1}"] = right
-    answers["q7"] = 1  # False: wrong
-    answers["q8"] = 0  # a large penalty: wrong
+    answers["q7"] = "false"  # wrong
+    answers["q8"] = "large-penalty"  # wrong
     answers["q9"] = None
     body = client.post("/api/quiz/grade", json={"answers": answers, "name": "Ravi"}).json()
     assert (body["score"], body["correct"], body["wrong"], body["blank"]) == (5.0, 6, 2, 2)
     verdicts = [item["verdict"] for item in body["feedback"]]
     assert verdicts == ["correct"] * 6 + ["wrong", "wrong", "blank", "blank"]
-    assert body["feedback"][7]["answer_text"] == "A large positive reward"
+    assert body["feedback"][7] == {
+        "id": "q8",
+        "chosen": "large-penalty",
+        "answer": "large-reward",
+        "answer_text": "A large positive reward",
+        "verdict": "wrong",
+        "explanation": QUESTIONS[7].explanation,
+    }
     [stored] = client.get("/api/quiz/attempts").json()["attempts"]
     assert (stored["id"], stored["name"], stored["score"]) == (body["attempt_id"], "Ravi", 5.0)
-    assert stored["answers"]["q8"] == 0
+    assert stored["answers"]["q8"] == "large-penalty"
+
+
+def test_an_attempt_stored_as_positions_is_listed_as_option_ids(client: TestClient) -> None:
+    # Before options had ids the grader stored positions in the bank's order.
+    store = client.app.state.store  # type: ignore[attr-defined]
+    store.add_attempt("Old", 1.0, {"q1": 0, "q8": 2, "q9": None})
+    [stored] = client.get("/api/quiz/attempts").json()["attempts"]
+    assert stored["answers"] == {"q1": "true", "q8": "large-reward", "q9": None}
 
 
 @pytest.mark.parametrize(
-    "answers", [{"q11": 0}, {"q1": 2}, {"q2": -1}, {"q1": "True"}, {"q1": True}]
+    "answers",
+    [{"q11": "true"}, {"q1": "maybe"}, {"q2": "true"}, {"q2": 1}, {"q1": 0}, {"q1": True}],
 )
 def test_bad_answers_are_refused(client: TestClient, answers: dict[str, object]) -> None:
     response = client.post("/api/quiz/grade", json={"answers": answers})
@@ -192,7 +244,7 @@ def test_bad_answers_are_refused(client: TestClient, answers: dict[str, object])
 
 def test_an_attempt_survives_a_restart(database_url: str) -> None:
     with TestClient(create_app(Settings(database_url=database_url))) as first:
-        first.post("/api/quiz/grade", json={"answers": {"q1": 0}, "name": "Mei"})
+        first.post("/api/quiz/grade", json={"answers": {"q1": "true"}, "name": "Mei"})
     with TestClient(create_app(Settings(database_url=database_url))) as second:
         [attempt] = second.get("/api/quiz/attempts").json()["attempts"]
     assert (attempt["name"], attempt["score"]) == ("Mei", 1.0)
@@ -312,8 +364,6 @@ def test_a_field_takes_only_the_json_type_its_schema_names(
 
 def test_a_whole_float_counts_as_an_integer(client: TestClient) -> None:
     assert client.post("/api/solve", json={"map": "chapter", "max_steps": 10.0}).status_code == 200
-    graded = client.post("/api/quiz/grade", json={"answers": {"q1": 0.0}}).json()
-    assert graded["correct"] == 1
 
 
 def _trained(client: TestClient, **settings: object) -> dict[str, object]:
@@ -338,9 +388,9 @@ def test_the_exploration_recipes_show_their_lesson_on_two_goals(
     client: TestClient, settings: dict[str, object], total: float, optimal: bool
 ) -> None:
     body = _trained(client, map="two-goals", **settings)
-    path = body["path"]
-    assert isinstance(path, dict)
-    assert (path["total_reward"], body["optimal"]) == (total, optimal)
+    rollout = body["rollout"]
+    assert isinstance(rollout, dict)
+    assert (rollout["total_reward"], body["optimal"]) == (total, optimal)
 
 
 @pytest.mark.parametrize("name", ["chapter", "maze"])
@@ -408,3 +458,143 @@ def test_a_map_of_one_row_is_refused_in_words(client: TestClient) -> None:
     assert response.json()["message"] == (
         "the map has 1 row, but a map needs 2 to 32 rows: add some (one line of text per row)"
     )
+
+
+def test_empty_map_text_is_refused_in_words(client: TestClient) -> None:
+    response = client.post("/api/maps/compile", json={"text": ""})
+    assert response.status_code == 422 and response.json()["field"] == "text"
+    assert response.json()["message"] == (
+        f"The map text is empty: enter 1 to {limits.MAX_MAP_TEXT} characters, one line per row "
+        "like 'S . . G'."
+    )
+
+
+def test_a_solve_whose_values_never_settle_names_gamma(client: TestClient) -> None:
+    # γ = 1 and a reward for every move: wandering pays without end.
+    body = {"map": "line", "gamma": 1.0, "rewards": {"step": 1.0}}
+    response = client.post("/api/solve", json=body)
+    assert response.status_code == 422 and response.json()["field"] == "gamma"
+    assert "did not converge" in response.json()["message"]
+
+
+def test_meta_serves_the_librarys_limits(client: TestClient) -> None:
+    served = client.get("/api/meta").json()["limits"]
+    constants = served["constants"]
+    for name in (
+        "WEB_MIN_SIDE",
+        "WEB_MAX_SIDE",
+        "MAX_EPISODES",
+        "MAX_ENV_STEPS",
+        "MAX_TRACE",
+        "DEFAULT_TRACE",
+        "MAX_MAP_TEXT",
+        "MAX_BODY_BYTES",
+        "NAME_LENGTH",
+        "MAX_SEED",
+        "REWARD_BOUND",
+        "MAX_TEMPERATURE",
+        "MAX_STEPS_WEB",
+        "SLIP_BELOW",
+        "DEFAULT_MAX_STEPS",
+    ):
+        assert constants[name.lower()] == getattr(limits, name), name
+    fields = {
+        name: (bound["min"], bound["max"], bound["min_exclusive"], bound["max_exclusive"])
+        for name, bound in served["fields"].items()
+    }
+    assert fields == {
+        "side": (limits.WEB_MIN_SIDE, limits.WEB_MAX_SIDE, False, False),
+        "episodes": (1, limits.MAX_EPISODES, False, False),
+        "seed": (0, limits.MAX_SEED, False, False),
+        "trace": (0, limits.MAX_TRACE, False, False),
+        "max_steps": (1, limits.MAX_STEPS_WEB, False, False),
+        "alpha": (0, 1, True, False),
+        "gamma": (0, 1, False, False),
+        "epsilon": (0, 1, False, False),
+        "epsilon_min": (0, 1, False, False),
+        "temperature": (0, limits.MAX_TEMPERATURE, True, False),
+        "slip": (0, limits.SLIP_BELOW, False, True),
+        "reward": (-limits.REWARD_BOUND, limits.REWARD_BOUND, False, False),
+    }
+    assert served["fields"]["max_steps"]["words"] == "a whole number of moves from 1 to 1000"
+
+
+def _bounds(schema: dict[str, Any]) -> tuple[str, float, float, bool, bool]:
+    """A JSON-schema number's type, min, max and whether each end is exclusive."""
+    schema = next(part for part in schema.get("anyOf", [schema]) if part.get("type") != "null")
+    low_open, high_open = "exclusiveMinimum" in schema, "exclusiveMaximum" in schema
+    low = schema["exclusiveMinimum" if low_open else "minimum"]
+    high = schema["exclusiveMaximum" if high_open else "maximum"]
+    return schema["type"], low, high, low_open, high_open
+
+
+def test_the_limits_served_are_the_limits_the_schemas_enforce(client: TestClient) -> None:
+    served = client.get("/api/meta").json()["limits"]["fields"]
+    schemas = client.get("/openapi.json").json()["components"]["schemas"]
+    train = schemas["TrainIn"]["properties"]
+    # Sides bound the map text's rows and columns, which no schema can state.
+    enforced = {name: train[name] for name in served if name not in ("side", "reward")}
+    enforced["reward"] = schemas["RewardsIn"]["properties"]["goal"]
+    for name, schema in enforced.items():
+        bound = served[name]
+        kind = "integer" if bound["whole"] else "number"
+        assert _bounds(schema) == (
+            kind,
+            bound["min"],
+            bound["max"],
+            bound["min_exclusive"],
+            bound["max_exclusive"],
+        ), name
+
+
+def test_meta_serves_the_learner_table_words_and_marks(client: TestClient) -> None:
+    meta = client.get("/api/meta").json()
+    assert meta["algorithms"] == [learner.to_dict() for learner in LEARNERS.values()]
+    assert [learner["name"] for learner in meta["algorithms"]] == list(ALGORITHMS)
+    assert meta["schedules"] == list(SCHEDULES)
+    assert meta["events"] == {
+        "move": "moved",
+        "wall": "hit the wall",
+        "danger": "entered danger",
+        "goal": "reached the goal",
+        "stay": "the episode is over",
+    }
+    assert meta["events"] == {event.label: event.message for event in Event}
+    assert meta["slip_prefix"] == SLIP_PREFIX
+    assert meta["marks"] == {"right": MARK_RIGHT, "wrong": MARK_WRONG, "blank": MARK_BLANK}
+    assert meta["marks"] == client.get("/api/quiz").json()["marks"]
+    assert meta["default_trace"] == limits.DEFAULT_TRACE
+    operation = client.get("/openapi.json").json()["paths"]["/api/meta"]["get"]
+    schema = operation["responses"]["200"]["content"]["application/json"]["schema"]
+    assert schema == {"$ref": "#/components/schemas/MetaOut"}
+
+
+def test_the_algorithm_and_schedule_choices_are_the_librarys(client: TestClient) -> None:
+    properties = client.get("/openapi.json").json()["components"]["schemas"]["TrainIn"]
+    assert properties["properties"]["algo"]["enum"] == list(ALGORITHMS)
+    assert properties["properties"]["schedule"]["enum"] == list(SCHEDULES)
+    refused = client.post("/api/train", json={"algo": "dqn"}).json()
+    assert (refused["field"], refused["message"]) == (
+        "algo",
+        "The algorithm must be one of q_learning, sarsa, expected_sarsa, double_q or "
+        "monte_carlo (got 'dqn').",
+    )
+
+
+def test_training_answers_the_runs_one_json_form(client: TestClient) -> None:
+    settings = {"map": "two-goals", "episodes": 40, "seed": 3, "epsilon": 0.3, "trace": 5}
+    body = client.post("/api/train", json=settings).json()
+    result = rewardlab.train(
+        load_map("two-goals"), algo="q_learning", episodes=40, seed=3, epsilon=0.3, trace=5
+    )
+    expected = jsonable(result.to_dict())
+    assert list(body) == list(expected)
+    assert {**body, "seconds": 0} == {**expected, "seconds": 0}
+    assert body["path"] == body["rollout"]["path"] and body["evaluation"]["episodes"] == 100
+    assert len(body["trace"]) == 5
+
+
+def test_solving_answers_the_plans_one_json_form(client: TestClient) -> None:
+    body = client.post("/api/solve", json={"map": "maze", "gamma": 0.95}).json()
+    assert body == value_iteration(load_map("maze"), gamma=0.95).to_dict()
+    assert body["path"] == body["rollout"]["path"] and body["rollout"]["reached_goal"]

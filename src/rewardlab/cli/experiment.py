@@ -8,13 +8,31 @@ from typing import Annotated
 
 import typer
 
-from rewardlab.cli._common import JsonFlag, console, print_json
+from rewardlab.cli._common import JsonFlag, console, print_json, print_listing
 from rewardlab.cli.plot import check_folder
+
+EXPERIMENT_NAMES = (
+    "reward-per-move",
+    "shaping",
+    "no-exploration",
+    "too-much-exploration",
+    "too-few-episodes",
+    "no-wall-penalty",
+    "cliff-walk",
+    "max-bias",
+)
+"""The registry's names, in its order, for ``--help`` without importing the registry (it
+imports NumPy). A test keeps this equal to ``rewardlab.lessons.experiments.EXPERIMENTS``."""
 
 
 def experiment(
     name: Annotated[
-        str | None, typer.Argument(metavar="[NAME]", help="Which experiment (omit to list them).")
+        str | None,
+        typer.Argument(
+            metavar="NAME",
+            help=f"Which experiment: {', '.join(EXPERIMENT_NAMES)}. "
+            "Omit it to list them with what each shows.",
+        ),
     ] = None,
     seeds: Annotated[
         int | None, typer.Option("--seeds", help="How many seeds to average over (≥ 2).")
@@ -35,17 +53,9 @@ def experiment(
         listing = [
             {"name": e.name, "title": e.title, "section": e.section} for e in EXPERIMENTS.values()
         ]
-        if as_json:
-            print_json({"experiments": listing})
-            return
-        from rich.table import Table
-
-        table = Table(title="Experiments  (run one: rewardlab experiment NAME)")
-        for column in ("name", "what it shows", "chapter"):
-            table.add_column(column)
-        for entry in listing:
-            table.add_row(entry["name"], entry["title"], entry["section"])
-        console().print(table)
+        title = "Experiments  (run one: rewardlab experiment NAME)"
+        columns = {"name": "name", "title": "what it shows", "section": "chapter"}
+        print_listing("experiments", listing, title, columns, as_json=as_json)
         return
     chosen = find(name)
     if out is not None:

@@ -1,20 +1,13 @@
-"""DESIGN.md's size limits for web requests, and the middleware that caps body size."""
+"""The middleware that caps a request body's size.
+
+The cap is :data:`rewardlab.limits.MAX_BODY_BYTES` unless an app's settings say otherwise.
+"""
 
 from __future__ import annotations
 
 import json
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
-
-MIN_SIDE, MAX_SIDE = 2, 32
-"""Grid sides the web lab accepts."""
-MAX_EPISODES = 5_000
-MAX_ENV_STEPS = 500_000
-"""Episodes × steps per episode allowed in one training request."""
-MAX_TRACE = 200
-"""Single updates a training request may record for stepping through."""
-MAX_MAP_TEXT = 4_096
-"""Characters of map text: a 32 × 32 map with spaces between cells fits comfortably."""
 
 
 class BodySizeLimit:
