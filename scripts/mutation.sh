@@ -41,7 +41,10 @@ declare -A TESTS=(
         --deselect=tests/agents/test_learners.py::test_a_gymnasium_run_keeps_its_model"
     [value_iteration]="tests/planning"
     [gridworld]="tests/envs tests/planning"
-    [quiz]="tests/lessons/test_quiz.py tests/cli/test_quiz.py"
+    # test_a_mixed_attempt_scores_exactly types into the CLI in a pseudo-terminal: another
+    # process, which imports the installed source, not the mutant.
+    [quiz]="tests/lessons/test_quiz.py tests/cli/test_quiz.py
+        --deselect=tests/cli/test_quiz.py::test_a_mixed_attempt_scores_exactly"
 )
 
 if [[ $# -eq 0 ]]; then

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from numpy.typing import NDArray
 
 from rewardlab.engine import kernel
 from rewardlab.engine.kernel import (
@@ -111,9 +112,9 @@ def test_a_single_best_action_uses_no_uniform() -> None:
 # ---------------------------------------------------------------- pick_action
 
 
-def softmax(q: list[float], temperature: float) -> np.ndarray:
+def softmax(q: list[float], temperature: float) -> NDArray[np.float64]:
     z = np.exp(np.array(q) / temperature)
-    return z / z.sum()
+    return np.asarray(z / z.sum(), dtype=np.float64)
 
 
 @pytest.mark.parametrize("temperature", [0.5, 2.0])

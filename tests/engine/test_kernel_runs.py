@@ -14,6 +14,8 @@ Two kinds of reference, neither of them the other engine:
 
 from __future__ import annotations
 
+from typing import Any
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -83,8 +85,9 @@ def random_start_world(start: list[float]) -> TabularMDP:
     )
 
 
-def run(mdp: TabularMDP, episodes: int, *, seed: int = 0, **settings: object) -> TrainResult:
-    config = TDConfig(episodes=episodes, **{"epsilon": 0.0, **settings})  # type: ignore[arg-type]
+def run(mdp: TabularMDP, episodes: int, *, seed: int = 0, **settings: Any) -> TrainResult:
+    """Q-learning on the Python engine, every update traced; ε = 0 unless given."""
+    config = TDConfig(episodes=episodes, **{"epsilon": 0.0, **settings})
     return run_td(learner("q_learning"), mdp, config, seed=seed, backend="python", trace=episodes)
 
 
@@ -183,7 +186,8 @@ def test_taxi_starts_where_its_model_says() -> None:
     assert counts[~possible].sum() == 0
     p = 1 / 300
     assert np.all(np.abs(counts[possible] / episodes - p) <= binomial_tolerance(p, episodes))
-    passenger = np.array([list(env.unwrapped.decode(int(s)))[2] for s in starts])
+    taxi: Any = env.unwrapped
+    passenger = np.array([list(taxi.decode(int(s)))[2] for s in starts])
     for place in range(4):
         share = float(np.mean(passenger == place))
         assert abs(share - 0.25) <= binomial_tolerance(0.25, episodes), (place, share)
@@ -225,16 +229,17 @@ def test_the_trace_numbers_the_steps_and_says_what_each_one_did() -> None:
     np.testing.assert_array_equal(np.add.reduceat(explored, last - result.lengths + 1),
                                   result.explored)  # fmt: skip
     assert 0 < explored.sum() < len(trace)
+    assert mdp.event is not None
     events = set()
     for r in trace:
         s, a = r["state"], r["action"]
         # The outcomes this step can have been: same next state and reward.
         same = (mdp.next_state[s, a] == r["next_state"]) & (mdp.reward[s, a] == r["reward"])
-        labels = {Event(int(e)).label for e in mdp.event[s, a][same & (mdp.prob[s, a] > 0)]}  # type: ignore[index]
+        labels = {Event(int(e)).label for e in mdp.event[s, a][same & (mdp.prob[s, a] > 0)]}
         assert r["event"] in labels
         events.add(r["event"])
     assert events == {"move", "wall", "danger", "goal"}
     # Some slips had another event than the intended move would have had: the trace
     # names the outcome that happened (k > 0), not the intended one.
-    intended = [Event(int(mdp.event[r["state"], r["action"], 0])).label for r in trace]  # type: ignore[index]
+    intended = [Event(int(mdp.event[r["state"], r["action"], 0])).label for r in trace]
     assert any(r["event"] != label for r, label in zip(trace, intended, strict=True))

@@ -14,7 +14,7 @@ TEXT = "S . X\n# . G"  # states 0 1 2 / 3 4 5: a wall at 3, danger at 2, the goa
 
 
 def tiny(**settings: object) -> rl.GridWorld:
-    return rl.GridWorld.from_text(TEXT, **settings)  # type: ignore[arg-type]
+    return rl.GridWorld.from_text(TEXT, **settings)
 
 
 def test_replace_changes_what_it_is_given_and_keeps_the_rest() -> None:
@@ -105,7 +105,7 @@ def test_settings_are_parsed_and_checked_by_name() -> None:
     world = tiny(danger="restart", shaping="closer", rewards={"goal": 3.0})
     assert world.danger is DangerMode.RESTART and world.shaping is Shaping.CLOSER
     assert world.rewards == rl.Rewards(goal=3.0)
-    cases = [
+    cases: list[tuple[dict[str, object], str, str]] = [
         ({"rewards": 3}, "rewards must be a reward table, got 3", "rewards"),
         ({"slip": 1.0}, "slip must be below 1 (at 1 a move never goes its way)", "slip"),
         ({"slip": -0.1}, "slip must be in [0, 1], got -0.1", "slip"),
@@ -128,11 +128,13 @@ def test_the_mdp_describes_the_grid() -> None:
     assert mdp.arrows == ("↑", "→", "↓", "←")
     assert (mdp.name, mdp.max_steps) == ("tiny", 7)
     assert mdp.start.tolist() == [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    assert mdp.terminal.tolist() == [False, False, False, False, False, True]  # type: ignore[union-attr]
-    assert mdp.blocked.tolist() == [False, False, False, True, False, False]  # type: ignore[union-attr]
+    assert mdp.terminal is not None and mdp.blocked is not None
+    assert mdp.event is not None and mdp.slipped is not None
+    assert mdp.terminal.tolist() == [False, False, False, False, False, True]
+    assert mdp.blocked.tolist() == [False, False, False, True, False, False]
     # Events of each state's up, right, down, left (STAY where nothing can happen).
     wall, move, danger, goal, stay = Event.WALL, Event.MOVE, Event.DANGER, Event.GOAL, Event.STAY
-    assert mdp.event[:, :, 0].tolist() == [  # type: ignore[index]
+    assert mdp.event[:, :, 0].tolist() == [
         [wall, move, wall, wall],
         [wall, danger, move, move],
         [wall, wall, goal, move],
@@ -140,7 +142,7 @@ def test_the_mdp_describes_the_grid() -> None:
         [move, goal, wall, wall],
         [stay, stay, stay, stay],
     ]
-    assert not mdp.slipped.any()  # type: ignore[union-attr]
+    assert not mdp.slipped.any()
     assert mdp.goal[4, 1, 0] and mdp.goal.sum() == 2  # into G from 4 (right) and 2 (down)
 
 
@@ -156,8 +158,9 @@ def test_terminal_and_wall_states_only_loop_with_nothing_paid() -> None:
 
 def test_danger_that_ends_the_episode_makes_its_cell_terminal() -> None:
     mdp = tiny(danger="end").mdp()
-    assert mdp.terminal.tolist() == [False, False, True, False, False, True]  # type: ignore[union-attr]
-    assert mdp.terminated[1, 1, 0] and mdp.event[1, 1, 0] == Event.DANGER  # type: ignore[index]
+    assert mdp.terminal is not None and mdp.event is not None
+    assert mdp.terminal.tolist() == [False, False, True, False, False, True]
+    assert mdp.terminated[1, 1, 0] and mdp.event[1, 1, 0] == Event.DANGER
     assert not mdp.goal[1, 1, 0]
 
 
@@ -186,9 +189,11 @@ def test_the_mdp_arrays_have_their_documented_dtypes() -> None:
     assert mdp.next_state.dtype == np.int64
     assert mdp.prob.dtype == mdp.reward.dtype == np.float64
     assert mdp.terminated.dtype == mdp.goal.dtype == np.bool_
-    assert mdp.event.dtype == np.int8  # type: ignore[union-attr]
-    assert mdp.slipped.dtype == mdp.terminal.dtype == mdp.blocked.dtype == np.bool_  # type: ignore[union-attr]
-    assert mdp.slipped[0, :, 1:].all() and not mdp.slipped[0, :, 0].any()  # type: ignore[union-attr]
+    assert mdp.event is not None and mdp.slipped is not None
+    assert mdp.terminal is not None and mdp.blocked is not None
+    assert mdp.event.dtype == np.int8
+    assert mdp.slipped.dtype == mdp.terminal.dtype == mdp.blocked.dtype == np.bool_
+    assert mdp.slipped[0, :, 1:].all() and not mdp.slipped[0, :, 0].any()
 
 
 @pytest.mark.parametrize("shaping", ["closer", "potential"])
