@@ -316,7 +316,7 @@ def test_the_training_status_reads_as_sentences(lab: Page) -> None:
     status = lab.get_by_test_id("train-status")
     expect(status).to_have_text(
         re.compile(
-            r"^Trained 1 episode of q-learning in [\d.]+ s \(\w+\)\. Its learned path: "
+            r"^Trained 1 episode of Q-learning in [\d.]+ s \(\w+\)\. Its learned path: "
             r"[a-z][^.]*\. Following its policy, it reached the goal in \d+% of 100 test runs\."
         )
     )

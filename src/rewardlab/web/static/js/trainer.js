@@ -309,7 +309,7 @@ export class Trainer {
     const success = Math.round(evaluation.success_rate * 100);
     const optimal = result.optimal === null ? "" : result.optimal ? " Its greedy policy is optimal (checked against value iteration)." : " Its greedy policy is not optimal yet: try more episodes or more exploration.";
     this.status.className = "status ok";
-    this.status.textContent = `Trained ${count(result.episodes, "episode")} of ${this.learners.get(result.algo).cli_name} in ${result.seconds.toFixed(2)} s (${result.backend}). `
+    this.status.textContent = `Trained ${count(result.episodes, "episode")} of ${this.learners.get(result.algo).label} in ${result.seconds.toFixed(2)} s (${result.backend}). `
       + `Its learned path: ${typeset(rollout.verdict)}. Following its policy, it reached the goal in ${success}% of ${evaluation.episodes} test runs.${optimal}`;
     this.setResults(true);
     this.root.querySelector("#train-grid-title").textContent = `What run ${run.id} learned on “${run.mapName}”: the value of each cell and its best moves`;
