@@ -262,3 +262,16 @@ def test_an_attempt_stored_before_option_ids_reads_as_ids() -> None:
     assert stored_answer("q1", 1) == "false"
     assert stored_answer("q2", "agent") == "agent"
     assert stored_answer("q3", None) is None
+
+
+def test_a_question_is_sent_without_its_answer() -> None:
+    # The page and the terminal read exactly these keys; the answer must never be among them.
+    question = QUESTIONS[1]
+    sent = question.public()
+    assert sent == {
+        "id": question.id,
+        "text": question.text,
+        "options": [{"id": option.id, "text": option.text} for option in question.options],
+    }
+    assert [set(option) for option in sent["options"]] == [{"id", "text"}] * len(question.options)
+    assert "answer" not in sent and "explanation" not in sent
