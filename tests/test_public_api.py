@@ -164,3 +164,18 @@ def test_train_is_the_function_whatever_was_imported_first() -> None:
         "print(callable(rewardlab.train), callable(train), train is rewardlab.train)"
     )
     assert run_python(probe) == ["True True True"]
+
+
+def test_whole_numbers_are_checked_in_one_place() -> None:
+    # checks.whole is the one check of a whole-number setting; inline copies drifted apart.
+    import re
+    from pathlib import Path
+
+    inline = re.compile(r"isinstance\((\w+), bool\) or not isinstance\(\1, int( \| np\.integer)?\)")
+    src = Path(rewardlab.__file__).parent
+    copies = [
+        str(path.relative_to(src))
+        for path in sorted(src.rglob("*.py"))
+        if path.name != "checks.py" and inline.search(path.read_text(encoding="utf-8"))
+    ]
+    assert copies == []

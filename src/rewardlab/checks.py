@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from numbers import Integral
 from typing import Any
 
 from rewardlab.errors import ConfigError
@@ -23,14 +24,22 @@ def unit_interval(value: Any, name: str) -> float:
     return number
 
 
-def whole(value: Any, name: str, minimum: int, maximum: int | None = None) -> int:
-    """``value`` as an int in ``[minimum, maximum]``, or a ConfigError naming ``name``."""
+def whole(
+    value: Any, name: str, minimum: int, maximum: int | None = None, *, why: str = "", fix: str = ""
+) -> int:
+    """``value`` as an int in ``[minimum, maximum]``, or a ConfigError naming ``name``.
+
+    NumPy integers count as whole numbers; booleans do not. ``why`` follows the bound in the
+    message ("≥ 2 so the conclusion is not one lucky run"), ``fix`` follows the value.
+    """
     if (
         isinstance(value, bool)
-        or not isinstance(value, int)
-        or value < minimum
-        or (maximum is not None and value > maximum)
+        or not isinstance(value, Integral)
+        or int(value) < minimum
+        or (maximum is not None and int(value) > maximum)
     ):
         bound = f"≥ {minimum}" if maximum is None else f"from {minimum} to {maximum}"
-        raise ConfigError(f"{name} must be a whole number {bound}, got {value!r}", field=name)
+        raise ConfigError(
+            f"{name} must be a whole number {bound}{why}, got {value!r}{fix}", field=name
+        )
     return int(value)

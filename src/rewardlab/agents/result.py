@@ -10,8 +10,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rewardlab.agents.config import TDConfig
+from rewardlab.checks import whole
 from rewardlab.envs.mdp import TabularMDP
-from rewardlab.errors import ConfigError, ConvergenceError
+from rewardlab.errors import ConvergenceError
 from rewardlab.limits import step_cap
 from rewardlab.planning.greedy import greedy_policy, optimal_action_mask
 from rewardlab.planning.paths import Rollout, greedy_rollout
@@ -215,10 +216,7 @@ def evaluate_greedy(
     max_steps: int | None = None,
 ) -> Evaluation:
     """Success rate and mean return of the greedy policy over ``episodes`` fresh episodes."""
-    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
-        raise ConfigError(
-            f"episodes must be a whole number ≥ 1, got {episodes!r}", field="episodes"
-        )
+    whole(episodes, "episodes", 1)
     rng = np.random.default_rng(seed)
     cap = step_cap(max_steps, mdp.max_steps)
     # The same ties as the greedy path: actions within TIE_TOLERANCE of the best.

@@ -29,9 +29,7 @@ start-up is then cheaper than CPython's ~1 µs a step."""
 
 def training_rng(seed: int) -> np.random.Generator:
     """The generator a run draws from: the first child of ``SeedSequence(seed)``."""
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise ConfigError(f"seed must be a whole number ≥ 0, got {seed!r}", field="seed")
-    return np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(2)[0])
+    return np.random.default_rng(np.random.SeedSequence(whole(seed, "seed", 0)).spawn(2)[0])
 
 
 def pick_backend(backend: str, mdp: TabularMDP, config: TDConfig) -> str:

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from rewardlab.agents.exploration import epsilon_per_episode
 from rewardlab.agents.result import TrainResult
 from rewardlab.agents.runner import pick_backend
+from rewardlab.checks import whole
 from rewardlab.engine import numba_td_kernel
 from rewardlab.errors import ConfigError
 
@@ -72,15 +73,9 @@ def check_workers(workers: Any) -> int | None:
     Raises:
         ConfigError: anything else, 0 and negative numbers included.
     """
-    if workers is not None and (
-        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
-    ):
-        raise ConfigError(
-            f"workers must be a whole number ≥ 1, got {workers!r}; "
-            "leave it out to use one process per core",
-            field="workers",
-        )
-    return workers
+    if workers is None:
+        return None
+    return whole(workers, "workers", 1, fix="; leave it out to use one process per core")
 
 
 @dataclass(frozen=True, eq=False)

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from rewardlab.checks import whole
 from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.layout import EMPTY, GOAL, START, WALL, Layout
-from rewardlab.errors import ConfigError
 from rewardlab.limits import LIBRARY_MAX_SIDE
 
 _STEPS = ((-1, 0), (0, 1), (1, 0), (0, -1))
@@ -37,13 +37,8 @@ def generate_maze(
         ConfigError: a size or seed out of range.
     """
     for name, size in (("rows", rows), ("cols", cols)):
-        if isinstance(size, bool) or not isinstance(size, int) or not 3 <= size <= LIBRARY_MAX_SIDE:
-            raise ConfigError(
-                f"{name} must be a whole number from 3 to {LIBRARY_MAX_SIDE}, got {size!r}",
-                field=name,
-            )
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise ConfigError(f"seed must be a whole number ≥ 0, got {seed!r}", field="seed")
+        whole(size, name, 3, LIBRARY_MAX_SIDE)
+    whole(seed, "seed", 0)
     rng = np.random.default_rng(np.random.SeedSequence(seed))
     room_rows, room_cols = (rows + 1) // 2, (cols + 1) // 2
     grid = np.full((rows, cols), ord(WALL), dtype=np.uint8)

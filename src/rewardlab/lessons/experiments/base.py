@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from rewardlab.checks import whole
 from rewardlab.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -168,17 +169,8 @@ class Experiment:
             ConfigError: fewer than 2 seeds (one run proves nothing) or episodes < 1.
         """
         n_seeds = self.seeds if seeds is None else seeds
-        if isinstance(n_seeds, bool) or not isinstance(n_seeds, int) or n_seeds < 2:
-            raise ConfigError(
-                f"seeds must be a whole number ≥ 2 so the conclusion is not one lucky run, "
-                f"got {n_seeds!r}",
-                field="seeds",
-            )
-        n_episodes = self.episodes if episodes is None else episodes
-        if isinstance(n_episodes, bool) or not isinstance(n_episodes, int) or n_episodes < 1:
-            raise ConfigError(
-                f"episodes must be a whole number ≥ 1, got {n_episodes!r}", field="episodes"
-            )
+        n_seeds = whole(n_seeds, "seeds", 2, why=" so the conclusion is not one lucky run")
+        n_episodes = whole(self.episodes if episodes is None else episodes, "episodes", 1)
         return self.runner(list(range(n_seeds)), n_episodes)
 
 
