@@ -52,3 +52,20 @@ def step_cap(requested: int | None = None, environment: int | None = None) -> in
     Training, evaluation, the greedy path, play and the benchmarks all cap episodes here.
     """
     return requested or environment or DEFAULT_MAX_STEPS
+
+
+# The training pool (``POST /api/train`` and ``/api/solve`` run there, off the request
+# threads; docs/architecture.md, "Classroom").
+TRAIN_WORKERS = 0
+"""Threads that train at once; 0 means one per CPU core. The numba kernel lets go of the
+GIL, so they really run side by side."""
+TRAIN_QUEUE = 32
+"""Training jobs that may wait for a free thread; one more is refused at once with 503."""
+TRAIN_DEADLINE_SECONDS = 10.0
+"""The longest a training request may wait and run; past it, 503 and the work stops."""
+TRAIN_RATE_PER_MINUTE = 30
+"""Training requests one student (one client) may start per minute, on average."""
+TRAIN_BURST = 8
+"""Training requests one student may start back to back before the per-minute rate applies."""
+RETRY_AFTER_SECONDS = 2
+"""What a 503 for a full queue tells the page to wait (its ``Retry-After`` header)."""

@@ -42,11 +42,18 @@ def client(database_url: str) -> Iterator[TestClient]:
 
 
 @contextmanager
-def live_server(database_url: str) -> Iterator[str]:
-    """Serve a fresh app on a free localhost port in a thread; yield its URL."""
+def live_server(
+    database_url: str, app_box: list[Any] | None = None, **settings: Any
+) -> Iterator[str]:
+    """Serve a fresh app on a free localhost port in a thread; yield its URL.
+
+    ``app_box``, if given, receives the app (to look at its pool or store).
+    """
     import uvicorn
 
-    app = create_app(Settings(database_url=database_url))
+    app = create_app(Settings(database_url=database_url, **settings))
+    if app_box is not None:
+        app_box.append(app)
     sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
     sock.bind(("127.0.0.1", 0))

@@ -527,8 +527,15 @@ def test_the_algorithm_and_schedule_choices_are_the_librarys(client: TestClient)
 def test_training_answers_the_runs_one_json_form(client: TestClient) -> None:
     settings = {"map": "two-goals", "episodes": 40, "seed": 3, "epsilon": 0.3, "trace": 5}
     body = client.post("/api/train", json=settings).json()
+    # The server trains with the compiled kernel (the same numbers as CPython's).
     result = rewardlab.train(
-        load_map("two-goals"), algo="q_learning", episodes=40, seed=3, epsilon=0.3, trace=5
+        load_map("two-goals"),
+        algo="q_learning",
+        episodes=40,
+        seed=3,
+        epsilon=0.3,
+        trace=5,
+        backend="numba",
     )
     expected = jsonable(result.to_dict())
     assert list(body) == list(expected)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -220,8 +221,15 @@ def evaluate_greedy(
     cap = step_cap(max_steps, mdp.max_steps)
     # The same ties as the greedy path: actions within TIE_TOLERANCE of the best.
     best = optimal_action_mask(q)
-    cum = np.cumsum(mdp.prob, axis=2)
-    goal = mdp.goal
+    # Plain lists and bisect rather than numpy per step: the same draws from the same stream
+    # (``rng.choice`` of a list of n ties is ``rng.integers(n)``, which draws nothing for one
+    # tie), about ten times faster, which a web request evaluating 100 × 1,000 steps needs.
+    ties = [np.flatnonzero(row).tolist() for row in best]
+    cum = np.cumsum(mdp.prob, axis=2).tolist()
+    reward, next_state = mdp.reward.tolist(), mdp.next_state.tolist()
+    terminated, goal = mdp.terminated.tolist(), mdp.goal.tolist()
+    last_outcome = mdp.n_outcomes - 1
+    draw, pick = rng.random, rng.integers
     successes = 0
     total_return = 0.0
     total_length = 0
@@ -230,15 +238,14 @@ def evaluate_greedy(
         length = 0
         for _ in range(cap):
             length += 1
-            action = int(rng.choice(np.flatnonzero(best[state])))
-            k = min(
-                int(np.searchsorted(cum[state, action], rng.random(), "right")), mdp.n_outcomes - 1
-            )
-            total_return += float(mdp.reward[state, action, k])
-            if mdp.terminated[state, action, k]:
-                successes += bool(goal[state, action, k])
+            tied = ties[state]
+            action = tied[0] if len(tied) == 1 else tied[int(pick(len(tied)))]
+            k = min(bisect_right(cum[state][action], draw()), last_outcome)
+            total_return += reward[state][action][k]
+            if terminated[state][action][k]:
+                successes += bool(goal[state][action][k])
                 break
-            state = int(mdp.next_state[state, action, k])
+            state = next_state[state][action][k]
         total_length += length
     return Evaluation(
         episodes, successes / episodes, total_return / episodes, total_length / episodes

@@ -10,7 +10,7 @@ Everything is compiled with ``_nrt=False`` (no reference counting): the kernel o
 reads and writes arrays its caller owns and allocates nothing, and numba otherwise
 increments and decrements the counts of ``q`` and ``buf`` at every inlined helper call,
 which cost more than the step itself (measured on FrozenLake 8×8: about 29 M steps/s with
-counting, 55 M without).
+counting, 55 M without). Everything is also compiled ``nogil=True`` (see ``_OPTIONS``).
 """
 
 from __future__ import annotations
@@ -34,7 +34,13 @@ HELPERS = (
 """In dependency order: each is compiled after the helpers it calls."""
 
 
-_OPTIONS: dict[str, Any] = {"cache": True, "_nrt": False}
+_OPTIONS: dict[str, Any] = {"cache": True, "_nrt": False, "nogil": True}
+"""``nogil``: the compiled kernel lets go of the GIL, so the web lab's training threads run
+in parallel with each other and with the threads answering requests."""
+_CACHE_TAG = "nogil"
+"""Part of each compiled function's qualified name. numba's disk cache is keyed by source
+file and qualified name, not by compile options: without a new name, a cache written
+before ``nogil`` was set would be loaded, and that machine code holds the GIL."""
 
 
 def _top_up(buf: Any, at: int, rng: Any) -> int:
@@ -63,7 +69,7 @@ def _rebind(function: Any, namespace: dict[str, Any]) -> Any:
     copy = types.FunctionType(
         function.__code__, namespace, function.__name__, function.__defaults__, function.__closure__
     )
-    copy.__qualname__ = function.__qualname__
+    copy.__qualname__ = f"{function.__qualname__}__{_CACHE_TAG}"
     copy.__module__ = function.__module__
     copy.__doc__ = function.__doc__
     return copy

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from importlib.resources import files
@@ -14,6 +15,7 @@ from rewardlab import __version__
 from rewardlab.store import Store
 from rewardlab.web import errors
 from rewardlab.web.bodysize import BodySizeLimit
+from rewardlab.web.pool import TrainingPool
 from rewardlab.web.routers import designs, examples, maps, meta, quiz, train
 from rewardlab.web.settings import Settings
 
@@ -26,10 +28,20 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     """
     settings = settings or Settings()
     store = Store(settings.database_url)
+    pool = TrainingPool(
+        settings.train_workers,
+        settings.train_queue,
+        settings.train_deadline,
+        settings.train_rate_per_minute,
+        settings.train_burst,
+    )
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        # The kernel compiles (or loads from numba's cache) before the first request.
+        await asyncio.to_thread(pool.warm_up)
         yield
+        pool.close()
         store.close()
 
     app = FastAPI(
@@ -42,6 +54,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         lifespan=lifespan,
     )
     app.state.store = store
+    app.state.pool = pool
     app.state.settings = settings
     errors.install(app)
     for module in (meta, maps, train, quiz, designs, examples):
@@ -52,7 +65,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     page = (files("rewardlab.web") / "static" / "index.html").read_text(encoding="utf-8")
 
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
-    def index() -> str:
+    async def index() -> str:
         return page
 
     app.mount("/static", StaticFiles(packages=[("rewardlab.web", "static")]), name="static")

@@ -7,6 +7,7 @@ from typing import Annotated
 from fastapi import Depends, Request
 
 from rewardlab.store import Store
+from rewardlab.web.pool import TrainingPool
 
 
 def _store(request: Request) -> Store:
@@ -15,3 +16,12 @@ def _store(request: Request) -> Store:
 
 
 StoreDep = Annotated[Store, Depends(_store)]
+
+
+def _pool(request: Request) -> TrainingPool:
+    pool: TrainingPool = request.app.state.pool
+    return pool
+
+
+PoolDep = Annotated[TrainingPool, Depends(_pool)]
+"""The app's training pool (:mod:`rewardlab.web.pool`)."""

@@ -22,11 +22,19 @@ from rewardlab.agents.learners import ALGORITHMS
 from rewardlab.errors import RewardLabError
 from rewardlab.limits import MAX_BODY_BYTES
 from rewardlab.web.fields import FIELDS
+from rewardlab.web.pool import RefusedError
 from rewardlab.web.schemas import DANGER_MODES, ErrorOut
 
 _ALLOW = {
     "Allow": {
         "description": "Every method this path takes",
+        "required": True,
+        "schema": {"type": "string"},
+    }
+}
+_RETRY = {
+    "Retry-After": {
+        "description": "Seconds to wait before trying again",
         "required": True,
         "schema": {"type": "string"},
     }
@@ -40,6 +48,16 @@ REFUSALS: dict[int, dict[str, Any]] = {
         "description": f"The body is larger than {MAX_BODY_BYTES // 1024} KiB",
     },
     422: {"model": ErrorOut, "description": "A field breaks a rule or limit; `field` names it"},
+    429: {
+        "model": ErrorOut,
+        "description": "This student started too many training runs in a short time",
+        "headers": _RETRY,
+    },
+    503: {
+        "model": ErrorOut,
+        "description": "The training queue is full, or the run passed its deadline",
+        "headers": _RETRY,
+    },
 }
 """Every refusal the app can answer, for the OpenAPI schema; all carry :class:`ErrorOut`."""
 
@@ -180,6 +198,13 @@ async def _lab_error(request: Request, error: Exception) -> JSONResponse:
     return _refusal(422, error.field, str(error), detail)
 
 
+async def _refused(request: Request, error: Exception) -> JSONResponse:
+    assert isinstance(error, RefusedError)
+    detail = [{"loc": ["body"], "msg": str(error), "type": "busy"}]
+    headers = {"Retry-After": str(error.retry_after)}
+    return _refusal(error.status, None, str(error), detail, headers)
+
+
 def _jsonable(problems: Any) -> Any:
     # pydantic puts the offending value (and sometimes an exception) in each problem;
     # keep only what JSON can carry.
@@ -193,3 +218,4 @@ def install(app: FastAPI) -> None:
     app.add_exception_handler(RequestValidationError, _invalid_request)
     app.add_exception_handler(HTTPException, _http_error)
     app.add_exception_handler(RewardLabError, _lab_error)
+    app.add_exception_handler(RefusedError, _refused)

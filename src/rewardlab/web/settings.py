@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from rewardlab import limits
 from rewardlab.limits import MAX_BODY_BYTES
 from rewardlab.store import default_database_url
 
@@ -15,3 +16,9 @@ class Settings:
     database_url: str = field(default_factory=default_database_url)
     """Any SQLAlchemy URL; by default ``$REWARDLAB_DATABASE_URL`` or the lab's SQLite file."""
     max_body_bytes: int = MAX_BODY_BYTES
+    train_workers: int = limits.TRAIN_WORKERS
+    """Training threads; 0 means one per CPU core."""
+    train_queue: int = limits.TRAIN_QUEUE
+    train_deadline: float = limits.TRAIN_DEADLINE_SECONDS
+    train_rate_per_minute: float = limits.TRAIN_RATE_PER_MINUTE
+    train_burst: int = limits.TRAIN_BURST

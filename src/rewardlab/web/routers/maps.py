@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+from functools import cache
 from typing import Any
 
-from fastapi import APIRouter, HTTPException
+from fastapi import APIRouter, HTTPException, Request
 from starlette.convertors import StringConvertor, register_url_convertor
 
 from rewardlab.envs.maps import map_names
 from rewardlab.planning import value_iteration
 from rewardlab.web import worlds
+from rewardlab.web.deps import PoolDep
 from rewardlab.web.errors import refusals
+from rewardlab.web.pool import Job, client_key
 from rewardlab.web.schemas import CompileIn, MapListOut, MapOut, SolveIn, SolveOut
 
 router = APIRouter(prefix="/api", tags=["maps"])
@@ -48,10 +51,27 @@ def get_map(name: str) -> dict[str, Any]:
         raise HTTPException(
             404, detail=f"no built-in map named {name!r}; choose one of {', '.join(map_names())}"
         )
+    return _builtin_tables(name)
+
+
+@cache
+def _builtin_tables(name: str) -> dict[str, Any]:
+    # A built-in map never changes: a class opening the chapter map builds its tables once.
     return worlds.tables(worlds.builtin(name))
 
 
-@router.post("/solve", response_model=SolveOut, responses=refusals(400, 422))
-def solve(spec: SolveIn) -> dict[str, Any]:
-    """Value iteration: exact values, Q-values, the optimal policy and its walk."""
-    return value_iteration(worlds.world_from(spec), gamma=spec.gamma).to_dict()
+@router.post("/solve", response_model=SolveOut, responses=refusals(400, 422, 429, 503))
+async def solve(spec: SolveIn, request: Request, pool: PoolDep) -> dict[str, Any]:
+    """Value iteration: exact values, Q-values, the optimal policy and its walk.
+
+    It runs in the training pool, with training's queue limit, deadline and rate limit.
+    """
+
+    def work(job: Job) -> dict[str, Any]:
+        solved: dict[str, Any] = value_iteration(
+            worlds.world_from(spec), gamma=spec.gamma
+        ).to_dict()
+        job.check()
+        return solved
+
+    return await pool.run(client_key(request), work, request)

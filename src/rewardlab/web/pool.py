@@ -1,0 +1,227 @@
+"""The training pool: training and solving run here, off the request threads.
+
+A class of students may all press "Train" at once. Each job runs in one of a few threads
+(the numba kernel releases the GIL, so they run side by side and the threads answering
+pages and quiz grading keep going); the rest wait in a bounded queue. Past the queue
+limit a request is refused at once with 503 and ``Retry-After``, a student who starts
+more than :data:`~rewardlab.limits.TRAIN_RATE_PER_MINUTE` gets 429, a job that has not
+finished by its deadline is stopped and answered 503, and a job whose client has gone
+away is dropped: it is checked before it starts and between the kernel's chunks of
+episodes (the ``progress`` callback of :func:`rewardlab.train`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import threading
+import time
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Any, TypeVar
+
+from starlette.requests import Request
+
+from rewardlab import limits
+
+T = TypeVar("T")
+
+POLL_SECONDS = 0.05
+"""How often a waiting request looks whether its client is still there."""
+
+
+class RefusedError(Exception):
+    """The pool will not run a job now: ``status`` 503 (busy, too late) or 429 (too often)."""
+
+    def __init__(self, status: int, message: str, retry_after: int) -> None:
+        super().__init__(message)
+        self.status = status
+        self.retry_after = retry_after
+
+
+class StoppedError(Exception):
+    """Raised inside a job that was cancelled or ran past its deadline, to end it early."""
+
+
+@dataclass
+class Job:
+    """One job's stop signal: its client left, or its deadline passed."""
+
+    deadline: float
+    cancelled: threading.Event = field(default_factory=threading.Event)
+
+    def check(self, *_progress: Any) -> None:
+        """Stop the job if it should stop (also usable as a ``progress`` callback)."""
+        if self.cancelled.is_set() or time.monotonic() > self.deadline:
+            raise StoppedError
+
+
+class RateLimit:
+    """A token bucket per client: ``burst`` at once, then ``per_minute`` on average."""
+
+    def __init__(self, per_minute: float, burst: int) -> None:
+        self.per_second = per_minute / 60.0
+        self.burst = float(burst)
+        self._buckets: dict[str, tuple[float, float]] = {}
+        self._lock = threading.Lock()
+
+    def take(self, client: str) -> float:
+        """0 if ``client`` may go now (and count it), else the seconds until it may."""
+        now = time.monotonic()
+        with self._lock:
+            tokens, then = self._buckets.get(client, (self.burst, now))
+            tokens = min(self.burst, tokens + (now - then) * self.per_second)
+            if tokens < 1.0:
+                self._buckets[client] = (tokens, now)
+                return (1.0 - tokens) / self.per_second if self.per_second else 60.0
+            self._buckets[client] = (tokens - 1.0, now)
+            if len(self._buckets) > 10_000:  # forget clients whose bucket is full again
+                full = now - self.burst / max(self.per_second, 1e-9)
+                self._buckets = {k: v for k, v in self._buckets.items() if v[1] > full}
+            return 0.0
+
+
+@dataclass
+class PoolCounts:
+    """What the pool has done since it started (for tests, the teacher and benchmarks)."""
+
+    done: int = 0
+    dropped: int = 0
+    """Jobs stopped, or never started, because their client left."""
+    expired: int = 0
+    """Jobs answered 503 at their deadline."""
+    busy: int = 0
+    """Requests refused because the queue was full."""
+    limited: int = 0
+    """Requests refused by the per-student rate limit."""
+    stopped: int = 0
+    """Jobs that ended early (or never began) in their thread: client gone or too late."""
+
+
+class TrainingPool:
+    """A bounded pool of training threads with a queue limit, deadlines and rate limits."""
+
+    def __init__(
+        self,
+        workers: int = limits.TRAIN_WORKERS,
+        queue: int = limits.TRAIN_QUEUE,
+        deadline: float = limits.TRAIN_DEADLINE_SECONDS,
+        rate_per_minute: float = limits.TRAIN_RATE_PER_MINUTE,
+        burst: int = limits.TRAIN_BURST,
+    ) -> None:
+        self.workers = workers or os.cpu_count() or 1
+        self.queue = queue
+        self.deadline = deadline
+        self.rate = RateLimit(rate_per_minute, burst)
+        self.counts = PoolCounts()
+        self._in = 0
+        self._lock = threading.Lock()
+        self._executor: ThreadPoolExecutor | None = None
+
+    def _pool(self) -> ThreadPoolExecutor:
+        with self._lock:
+            if self._executor is None:
+                self._executor = ThreadPoolExecutor(self.workers, "rewardlab-train")
+            return self._executor
+
+    @property
+    def load(self) -> int:
+        """Jobs running or waiting."""
+        return self._in
+
+    def warm_up(self) -> None:
+        """Compile (or load from numba's cache) the kernel now, not on the first request."""
+        from rewardlab.engine import numba_available, numba_td_kernel
+
+        if numba_available():
+            numba_td_kernel()
+
+    def submit(self, work: Callable[[Job], T], job: Job) -> Future[T]:
+        """Queue ``work(job)``, or raise :class:`RefusedError` (503) if the queue is full."""
+        with self._lock:
+            if self._in >= self.workers + self.queue:
+                self.counts.busy += 1
+                raise RefusedError(
+                    503,
+                    "The lab is busy training for the whole class right now; "
+                    f"try again in {limits.RETRY_AFTER_SECONDS} seconds.",
+                    limits.RETRY_AFTER_SECONDS,
+                )
+            self._in += 1
+
+        def run() -> T:
+            try:
+                job.check()
+                return work(job)
+            except StoppedError:
+                self._count("stopped")
+                raise
+            finally:
+                with self._lock:
+                    self._in -= 1
+
+        return self._pool().submit(run)
+
+    async def run(self, client: str, work: Callable[[Job], T], request: Request | None) -> T:
+        """Run ``work(job)`` in the pool for ``client`` and wait for it, within the deadline.
+
+        ``work`` should call ``job.check()`` now and then (or pass it as ``progress``).
+        """
+        wait = self.rate.take(client)
+        if wait:
+            with self._lock:
+                self.counts.limited += 1
+            seconds = max(1, round(wait + 0.5))
+            raise RefusedError(
+                429,
+                "You have started a lot of training runs in a short time; "
+                f"wait {seconds} seconds, then train again.",
+                seconds,
+            )
+        job = Job(deadline=time.monotonic() + self.deadline)
+        future = asyncio.wrap_future(self.submit(work, job))
+        # Whatever happens to this request, the job's outcome is collected (no warnings).
+        future.add_done_callback(lambda done: done.cancelled() or done.exception())
+        try:
+            while True:
+                remaining = job.deadline - time.monotonic()
+                if remaining <= 0:
+                    self._count("expired")
+                    raise RefusedError(
+                        503,
+                        f"Training took longer than the {self.deadline:g} seconds one request "
+                        "may run while the class is busy; try fewer episodes, or again soon.",
+                        limits.RETRY_AFTER_SECONDS,
+                    )
+                done, _ = await asyncio.wait({future}, timeout=min(POLL_SECONDS, remaining))
+                if done:
+                    try:
+                        result = future.result()
+                    except StoppedError:
+                        continue  # the deadline passed inside the job: answered above
+                    self._count("done")
+                    return result
+                if request is not None and await request.is_disconnected():
+                    self._count("dropped")
+                    raise RefusedError(503, "the client has gone away", limits.RETRY_AFTER_SECONDS)
+        finally:
+            job.cancelled.set()
+
+    def _count(self, what: str) -> None:
+        with self._lock:
+            setattr(self.counts, what, getattr(self.counts, what) + 1)
+
+    def close(self) -> None:
+        with self._lock:
+            executor, self._executor = self._executor, None
+        if executor is not None:
+            executor.shutdown(wait=False, cancel_futures=True)
+
+
+def client_key(request: Request) -> str:
+    """Who a request is from, for the rate limit: the signed-in student, else the address."""
+    student = getattr(request.state, "student", None)
+    if student is not None:
+        return f"student:{student}"
+    return f"address:{request.client.host if request.client else '?'}"
