@@ -69,3 +69,10 @@ TRAIN_BURST = 8
 """Training requests one student may start back to back before the per-minute rate applies."""
 RETRY_AFTER_SECONDS = 2
 """What a 503 for a full queue tells the page to wait (its ``Retry-After`` header)."""
+
+PAGE_SIZE = 50
+"""Records one page of a list (``GET /api/designs``, attempts) holds unless asked for fewer."""
+MAX_PAGE_SIZE = 200
+"""The most records one page of a list may hold."""
+ORPHAN_SECONDS = 60.0
+"""A temporary file a killed save left behind is removed by a later save once this old."""

@@ -11,21 +11,26 @@ a file. CSV and JSON exports are for spreadsheets and other tools.
 from __future__ import annotations
 
 import csv
+import glob
 import io
 import json
 import os
 import tempfile
+import time
 import zipfile
+import zlib
 from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
+from numpy.lib.npyio import NpzFile
 
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.result import TrainResult
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import RewardLabError, RunFileError
+from rewardlab.limits import ORPHAN_SECONDS
 
 FORMAT = "rewardlab-run"
 VERSION = 1
@@ -47,8 +52,9 @@ def atomic_write(path: str | Path, write: Callable[[IO[bytes]], None]) -> Path:
     target = Path(path)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
+        remove_orphans(target)
         handle, temp_name = tempfile.mkstemp(
-            dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
+            dir=target.parent, prefix=_temp_prefix(target), suffix=TEMP_SUFFIX
         )
     except OSError as error:
         raise RunFileError(
@@ -67,6 +73,31 @@ def atomic_write(path: str | Path, write: Callable[[IO[bytes]], None]) -> Path:
         Path(temp_name).unlink(missing_ok=True)
         raise
     return target
+
+
+TEMP_SUFFIX = ".tmp"
+
+
+def _temp_prefix(target: Path) -> str:
+    return f".{target.name}."
+
+
+def remove_orphans(target: Path, older_than: float = ORPHAN_SECONDS) -> list[Path]:
+    """Delete temp files an earlier write of ``target`` left when it was killed.
+
+    Only those at least ``older_than`` seconds old go: a younger one may belong to a
+    write still under way in another process. Returns the files removed.
+    """
+    removed = []
+    now = time.time()
+    for candidate in target.parent.glob(f"{glob.escape(_temp_prefix(target))}*{TEMP_SUFFIX}"):
+        try:
+            if now - candidate.stat().st_mtime >= older_than:
+                candidate.unlink()
+                removed.append(candidate)
+        except OSError:
+            continue  # gone already, or not ours to remove: the save goes on
+    return removed
 
 
 def _umask() -> int:
@@ -143,28 +174,72 @@ def load_run(path: str | Path) -> TrainResult:
     if not source.exists():
         raise RunFileError(f"no run file at {name}; save one with --save PATH")
     try:
-        with np.load(source, allow_pickle=False) as archive:
+        loaded = np.load(source, allow_pickle=False)
+        if not isinstance(loaded, NpzFile):
+            raise RunFileError(f"{name} is not a rewardlab run file (not an .npz archive)")
+        with loaded as archive:
             missing = [key for key in (*ARRAYS, "meta") if key not in archive.files]
             if missing:
                 raise RunFileError(
                     f"{name} is not a rewardlab run file (missing {', '.join(missing)})"
                 )
             arrays = {key: archive[key] for key in archive.files if key != "meta"}
-            meta = json.loads(str(archive["meta"]))
+            meta_array = archive["meta"]
+            if meta_array.shape != () or meta_array.dtype.kind != "U":
+                raise RunFileError(f"run file {name} is damaged: its meta entry is not text")
+            meta = json.loads(str(meta_array))
     except RunFileError:
         raise
-    except (ValueError, OSError, zipfile.BadZipFile, json.JSONDecodeError) as error:
+    except (
+        ValueError,
+        OSError,
+        EOFError,
+        zipfile.BadZipFile,
+        zlib.error,
+        json.JSONDecodeError,
+    ) as error:
         raise RunFileError(
             f"cannot read run file {name}: {error} (only rewardlab .npz runs load; "
             "pickled data is refused)"
         ) from None
     _check_meta(meta, name)
+    _check_arrays(arrays, name)
     try:
-        config = TDConfig(**meta["config"])
-        world = _rebuild_world(meta.get("world"))
-        mdp = world.mdp() if world is not None else _rebuild_mdp(meta.get("mdp"), arrays)
-    except (RewardLabError, TypeError, ValueError, KeyError) as error:
+        return _result(meta, arrays, name)
+    except RunFileError:
+        raise
+    except (RewardLabError, TypeError, ValueError, KeyError, AttributeError, IndexError) as error:
         raise RunFileError(f"run file {name} is damaged: {error}") from None
+
+
+_KINDS = {
+    "q": "fiu",
+    "returns": "fiu",
+    "lengths": "iu",
+    "epsilons": "fiu",
+    "successes": "biu",
+    "explored": "biu",
+}
+"""The numeric kinds each array may hold (``f`` float, ``i``/``u`` integer, ``b`` bool)."""
+
+
+def _check_arrays(arrays: dict[str, Any], name: str) -> None:
+    for key, kinds in _KINDS.items():
+        array = arrays[key]
+        ndim = 2 if key == "q" else 1
+        if array.dtype.kind not in kinds or array.ndim != ndim:
+            raise RunFileError(
+                f"run file {name} is damaged: {key!r} should be a {ndim}-D array of numbers, "
+                f"not {array.ndim}-D {array.dtype}"
+            )
+    if not np.isfinite(arrays["q"]).all():
+        raise RunFileError(f"run file {name} is damaged: its Q-table holds NaN or infinity")
+
+
+def _result(meta: dict[str, Any], arrays: dict[str, Any], name: str) -> TrainResult:
+    config = TDConfig(**meta["config"])
+    world = _rebuild_world(meta.get("world"))
+    mdp = world.mdp() if world is not None else _rebuild_mdp(meta.get("mdp"), arrays)
     q = arrays["q"].astype(np.float64)
     if mdp is not None and q.shape != (mdp.n_states, mdp.n_actions):
         raise RunFileError(
@@ -174,6 +249,9 @@ def load_run(path: str | Path) -> TrainResult:
     curves = {key: arrays[key] for key in ARRAYS if key != "q"}
     if any(curve.shape != (config.episodes,) for curve in curves.values()):
         raise RunFileError(f"run file {name} is damaged: its curves are not one per episode")
+    trace = meta.get("trace", [])
+    if not isinstance(trace, list) or not all(isinstance(step, dict) for step in trace):
+        raise RunFileError(f"run file {name} is damaged: its trace is not a list of steps")
     return TrainResult(
         algo=meta["algo"],
         config=config,
@@ -188,7 +266,7 @@ def load_run(path: str | Path) -> TrainResult:
         explored=curves["explored"].astype(np.int64),
         mdp=mdp,
         env_name=str(meta.get("env_name", "")),
-        trace=list(meta.get("trace", [])),
+        trace=trace,
         world=world,
     )
 

@@ -16,10 +16,12 @@ from sqlalchemy import (
     String,
     Text,
     create_engine,
+    func,
     inspect,
     select,
 )
 from sqlalchemy.engine import Engine
+from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column
 
 from rewardlab.errors import StoreSchemaError
@@ -27,6 +29,8 @@ from rewardlab.limits import NAME_LENGTH
 
 DATABASE_URL_VARIABLE = "REWARDLAB_DATABASE_URL"
 DATA_DIR_VARIABLE = "REWARDLAB_DATA_DIR"
+SAVE_ATTEMPTS = 3
+"""Rounds of an upsert that lost a race for a new name (one retry always suffices)."""
 
 
 def data_dir() -> Path:
@@ -144,9 +148,9 @@ class Store:
             session.commit()
         return _attempt(row)
 
-    def attempts(self, limit: int = 20) -> list[QuizAttempt]:
-        """The newest attempts first."""
-        query = select(_AttemptRow).order_by(_AttemptRow.id.desc()).limit(limit)
+    def attempts(self, limit: int = 20, offset: int = 0) -> list[QuizAttempt]:
+        """The newest attempts first: ``limit`` of them from ``offset``."""
+        query = select(_AttemptRow).order_by(_AttemptRow.id.desc()).offset(offset).limit(limit)
         with Session(self.engine) as session:
             return [_attempt(row) for row in session.scalars(query)]
 
@@ -159,24 +163,41 @@ class Store:
     ) -> Design:
         """Save a design under ``name``, replacing an earlier design of the same name.
 
+        Saving is an upsert: when two requests save a new name at once, one inserts and
+        the other, refused by the unique name, updates that row (the last one wins).
+
         Args:
             rules: ``danger``, ``slip`` and ``max_steps``; those left out mean their defaults.
         """
-        with Session(self.engine, expire_on_commit=False) as session:
-            row = session.scalar(select(_DesignRow).where(_DesignRow.name == name))
-            if row is None:
-                row = _DesignRow(name=name)
-                session.add(row)
-            row.text, row.rewards, row.rules = text, rewards, dict(rules or {})
-            row.created_at = datetime.now(UTC)
-            session.commit()
-        return _design(row)
+        for attempt in range(SAVE_ATTEMPTS):
+            try:
+                with Session(self.engine, expire_on_commit=False) as session:
+                    row = session.scalar(select(_DesignRow).where(_DesignRow.name == name))
+                    if row is None:
+                        row = _DesignRow(name=name)
+                        session.add(row)
+                    row.text, row.rewards, row.rules = text, rewards, dict(rules or {})
+                    row.created_at = datetime.now(UTC)
+                    session.commit()
+                return _design(row)
+            except IntegrityError:
+                # Another request inserted this name between our read and our write: the
+                # next round finds its row and updates it.
+                if attempt == SAVE_ATTEMPTS - 1:
+                    raise
+        raise AssertionError("unreachable")
 
-    def designs(self) -> list[Design]:
-        """Every saved design, by name."""
+    def designs(self, limit: int | None = None, offset: int = 0) -> list[Design]:
+        """Saved designs by name (then id): ``limit`` of them from ``offset`` (None: all)."""
+        query = select(_DesignRow).order_by(_DesignRow.name, _DesignRow.id).offset(offset)
+        if limit is not None:
+            query = query.limit(limit)
         with Session(self.engine) as session:
-            rows = session.scalars(select(_DesignRow).order_by(_DesignRow.name))
-            return [_design(row) for row in rows]
+            return [_design(row) for row in session.scalars(query)]
+
+    def count_designs(self) -> int:
+        with Session(self.engine) as session:
+            return int(session.scalar(select(func.count()).select_from(_DesignRow)) or 0)
 
     def design(self, design_id: int) -> Design | None:
         with Session(self.engine) as session:

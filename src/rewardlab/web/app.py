@@ -13,7 +13,7 @@ from fastapi.staticfiles import StaticFiles
 
 from rewardlab import __version__
 from rewardlab.store import Store
-from rewardlab.web import errors
+from rewardlab.web import errors, security
 from rewardlab.web.bodysize import BodySizeLimit
 from rewardlab.web.pool import TrainingPool
 from rewardlab.web.routers import designs, examples, maps, meta, quiz, train
@@ -50,7 +50,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         summary="A hands-on reinforcement-learning lab: the robot, its rewards and Q-learning.",
         # Any request may be too large or use the wrong method; each operation declares the
         # refusals of its own parameters and body (400, 404, 422) where it is defined.
-        responses=errors.refusals(405, 413),
+        responses=errors.refusals(400, 405, 413, 415),
         lifespan=lifespan,
     )
     app.state.store = store
@@ -69,5 +69,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         return page
 
     app.mount("/static", StaticFiles(packages=[("rewardlab.web", "static")]), name="static")
+    app.add_middleware(security.JsonBodies)  # inside the size limit: sees whole bodies
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
+    security.install(app, settings.allowed_hosts)  # outermost: every answer gets the headers
     return app

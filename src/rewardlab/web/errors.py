@@ -20,7 +20,7 @@ from starlette.exceptions import HTTPException
 from rewardlab.agents.config import SCHEDULES
 from rewardlab.agents.learners import ALGORITHMS
 from rewardlab.errors import RewardLabError
-from rewardlab.limits import MAX_BODY_BYTES
+from rewardlab.limits import MAX_BODY_BYTES, NAME_LENGTH
 from rewardlab.web.fields import FIELDS
 from rewardlab.web.pool import RefusedError
 from rewardlab.web.schemas import DANGER_MODES, ErrorOut
@@ -40,13 +40,17 @@ _RETRY = {
     }
 }
 REFUSALS: dict[int, dict[str, Any]] = {
-    400: {"model": ErrorOut, "description": "The body is not valid JSON"},
+    400: {
+        "model": ErrorOut,
+        "description": "The body is not valid JSON, names a key twice, or the Host is unknown",
+    },
     404: {"model": ErrorOut, "description": "Nothing by that name or id; `field` names it"},
     405: {"model": ErrorOut, "description": "Not a method this path takes", "headers": _ALLOW},
     413: {
         "model": ErrorOut,
         "description": f"The body is larger than {MAX_BODY_BYTES // 1024} KiB",
     },
+    415: {"model": ErrorOut, "description": "The body is not sent as application/json"},
     422: {"model": ErrorOut, "description": "A field breaks a rule or limit; `field` names it"},
     429: {
         "model": ErrorOut,
@@ -100,6 +104,7 @@ FIELD_RULES: dict[str, tuple[str, str]] = {
     "algo": ("The algorithm", _one_of(ALGORITHMS)),
     "schedule": ("The exploration schedule", _one_of(SCHEDULES)),
     "danger": ("The danger rule", _one_of(DANGER_MODES)),
+    "name": ("The name", f"1 to {NAME_LENGTH} characters, not only spaces"),
 }
 """Per request field: how the page names it, and what it accepts (the schemas' limits)."""
 _REWARD_DANGER = ("The reward for entering danger", FIELDS["reward"].words())

@@ -28,6 +28,10 @@ from rewardlab.limits import (
 from rewardlab.web.fields import FIELDS
 
 DANGER_MODES: tuple[str, ...] = tuple(mode.value for mode in DangerMode)
+NAME = r"\S"
+"""A name has something besides spaces (the handlers store it stripped)."""
+OPTIONAL_NAME = r"^$|\S"
+"""An optional name is empty, or has something besides spaces."""
 
 if TYPE_CHECKING:
     # A Literal built from a table is not a type a checker can read; to it these are names.
@@ -310,7 +314,12 @@ class GradeIn(_Strict):
     ] = Field(
         ..., max_length=MAX_ANSWERS, description="Question id → chosen option index (null: blank)."
     )
-    name: str = Field("", max_length=NAME_LENGTH, description="The learner's name (optional).")
+    name: str = Field(
+        "",
+        max_length=NAME_LENGTH,
+        pattern=OPTIONAL_NAME,
+        description="The learner's name (optional; not only spaces).",
+    )
 
 
 class GradeOut(BaseModel):
@@ -338,7 +347,7 @@ class AttemptListOut(BaseModel):
 class DesignIn(_Strict):
     """A design to save: map text, its reward table and its rules (left out: defaults)."""
 
-    name: str = Field(..., min_length=1, max_length=NAME_LENGTH)
+    name: str = Field(..., min_length=1, max_length=NAME_LENGTH, pattern=NAME)
     text: str = Field(..., max_length=MAX_MAP_TEXT)
     rewards: RewardsIn = Field(default_factory=RewardsIn)
     danger: DangerChoice | None = None
@@ -359,7 +368,16 @@ class DesignOut(BaseModel):
     created_at: datetime
 
 
-class DesignListOut(BaseModel):
+class PageOut(BaseModel):
+    """Where a page of a list lies: ask again with ``offset=next_offset`` for the next."""
+
+    total: int
+    limit: int
+    offset: int
+    next_offset: int | None
+
+
+class DesignListOut(PageOut):
     designs: list[DesignOut]
 
 

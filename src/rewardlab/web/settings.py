@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from rewardlab import limits
 from rewardlab.limits import MAX_BODY_BYTES
 from rewardlab.store import default_database_url
+from rewardlab.web.security import host_names
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -22,3 +23,5 @@ class Settings:
     train_deadline: float = limits.TRAIN_DEADLINE_SECONDS
     train_rate_per_minute: float = limits.TRAIN_RATE_PER_MINUTE
     train_burst: int = limits.TRAIN_BURST
+    allowed_hosts: tuple[str, ...] = field(default_factory=lambda: host_names(test_client=True))
+    """Host names the lab answers (``*``: any); the CLI adds its bind address and ``--name``."""

@@ -10,7 +10,7 @@ from rewardlab.envs import GridWorld
 from rewardlab.limits import MAX_RECORD_ID
 from rewardlab.store import Design
 from rewardlab.web import worlds
-from rewardlab.web.deps import StoreDep
+from rewardlab.web.deps import PageDep, StoreDep
 from rewardlab.web.errors import refusals
 from rewardlab.web.schemas import DesignIn, DesignListOut, DesignOut
 
@@ -39,10 +39,12 @@ def _out(design: Design) -> dict[str, Any]:
     }
 
 
-@router.get("", response_model=DesignListOut)
-def list_designs(store: StoreDep) -> dict[str, Any]:
-    """Every saved design, by name."""
-    return {"designs": [_out(design) for design in store.designs()]}
+@router.get("", response_model=DesignListOut, responses=refusals(422))
+def list_designs(store: StoreDep, page: PageDep) -> dict[str, Any]:
+    """Saved designs by name, one page at a time (``limit``, ``offset``; ``next_offset``)."""
+    total = store.count_designs()
+    found = store.designs(page.limit, page.offset)
+    return {"designs": [_out(design) for design in found], **page.around(len(found), total)}
 
 
 @router.post("", response_model=DesignOut, responses=refusals(400, 422))
