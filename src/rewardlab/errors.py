@@ -8,6 +8,7 @@ One tree, so callers can catch all of the lab's own complaints at once::
     ├── ConfigError        a hyper-parameter or setting is out of range
     ├── ConvergenceError   a planner ran out of iterations
     ├── RunFileError       a saved run is missing, damaged or not ours
+    ├── NameTakenError     a student's name is already someone else's in the class
     └── StoreSchemaError   the lab's database was made by another version
 
 The CLI turns any of these into one line on stderr and exit code 2; the web API turns
@@ -54,6 +55,10 @@ class RunFileError(RewardLabError, OSError):
     """A saved run is missing, damaged, or not a rewardlab run file."""
 
     field = "path"
+
+
+class NameTakenError(RewardLabError, ValueError):
+    """A name that must be unique (a student's, in a class) is already someone's."""
 
 
 class StoreSchemaError(RewardLabError, RuntimeError):

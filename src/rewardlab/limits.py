@@ -76,3 +76,5 @@ MAX_PAGE_SIZE = 200
 """The most records one page of a list may hold."""
 ORPHAN_SECONDS = 60.0
 """A temporary file a killed save left behind is removed by a later save once this old."""
+SQLITE_BUSY_SECONDS = 30.0
+"""How long a SQLite write waits for another process's write to finish (its busy timeout)."""

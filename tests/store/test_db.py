@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import os
-from datetime import UTC
+from datetime import UTC, datetime
 from pathlib import Path
 
 import pytest
@@ -19,27 +18,7 @@ from sqlalchemy import (
     create_engine,
 )
 
-from rewardlab.store import Store, StoreSchemaError, default_database_url
-
-POSTGRES_URL = os.environ.get("REWARDLAB_TEST_POSTGRES_URL")
-"""Set by scripts/test.sh, which starts a local PostgreSQL (scripts/postgres.sh)."""
-
-
-@pytest.fixture(params=["sqlite", "postgresql"])
-def url(request: pytest.FixtureRequest, tmp_path: Path) -> str:
-    if request.param == "sqlite":
-        return f"sqlite:///{tmp_path / 'lab.sqlite3'}"
-    if POSTGRES_URL is None:
-        message = "REWARDLAB_TEST_POSTGRES_URL is unset: run the suite with scripts/test.sh"
-        if os.environ.get("CI"):
-            pytest.fail(message)  # CI must test PostgreSQL, never skip it
-        pytest.skip(message)
-    engine = create_engine(POSTGRES_URL)
-    tables = MetaData()
-    tables.reflect(engine)
-    tables.drop_all(engine)  # every test starts from an empty database
-    engine.dispose()
-    return POSTGRES_URL
+from rewardlab.store import Store, default_database_url
 
 
 def test_an_attempt_survives_reopening_the_database(url: str) -> None:
@@ -90,10 +69,10 @@ def test_a_designs_rules_survive_reopening_the_database(url: str) -> None:
     again.close()
 
 
-def test_a_database_from_before_design_rules_is_refused_in_words(url: str) -> None:
-    # The designs table as the previous version created it: no rules column.
+def test_a_database_from_before_design_rules_is_upgraded_in_place(url: str) -> None:
+    # The designs table as the version before 0.1.0 created it: no rules column.
     old = MetaData()
-    Table(
+    designs = Table(
         "designs",
         old,
         Column("id", Integer, primary_key=True),
@@ -104,9 +83,22 @@ def test_a_database_from_before_design_rules_is_refused_in_words(url: str) -> No
     )
     engine = create_engine(url)
     old.create_all(engine)
+    with engine.begin() as connection:
+        connection.execute(
+            designs.insert().values(
+                name="old room", text="S G", rewards={"goal": 1.0}, created_at=datetime.now(UTC)
+            )
+        )
     engine.dispose()
-    with pytest.raises(StoreSchemaError, match=r"earlier rewardlab.*designs table has no rules"):
-        Store(url)
+    store = Store(url)
+    [kept] = store.designs()
+    assert (kept.name, kept.text, kept.rewards, kept.rules) == (
+        "old room",
+        "S G",
+        {"goal": 1.0},
+        {},
+    )
+    store.close()
 
 
 def test_the_default_url_follows_the_environment(

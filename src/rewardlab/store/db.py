@@ -1,4 +1,4 @@
-"""The lab's two tables and the :class:`Store` that reads and writes them."""
+"""The lab's tables and the :class:`Store` that reads and writes them."""
 
 from __future__ import annotations
 
@@ -10,22 +10,29 @@ from typing import Any
 
 from sqlalchemy import (
     JSON,
+    Boolean,
     DateTime,
     Float,
     Integer,
     String,
     Text,
+    UniqueConstraint,
     create_engine,
+    delete,
+    event,
+    false,
     func,
-    inspect,
     select,
 )
+from sqlalchemy.dialects.postgresql import insert as postgresql_insert
+from sqlalchemy.dialects.sqlite import insert as sqlite_insert
 from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column
 
-from rewardlab.errors import StoreSchemaError
-from rewardlab.limits import NAME_LENGTH
+from rewardlab.errors import NameTakenError
+from rewardlab.limits import NAME_LENGTH, SQLITE_BUSY_SECONDS
+from rewardlab.store import migrate
 
 DATABASE_URL_VARIABLE = "REWARDLAB_DATABASE_URL"
 DATA_DIR_VARIABLE = "REWARDLAB_DATA_DIR"
@@ -54,6 +61,19 @@ class _Base(DeclarativeBase):
     pass
 
 
+LAB = 0
+"""The owner of designs saved without a student: the single-learner lab's own."""
+
+
+class _StudentRow(_Base):
+    __tablename__ = "students"
+    __table_args__ = (UniqueConstraint("name", name="uq_students_name"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    name: Mapped[str] = mapped_column(String(NAME_LENGTH))
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
+
+
 class _AttemptRow(_Base):
     __tablename__ = "quiz_attempts"
 
@@ -62,18 +82,48 @@ class _AttemptRow(_Base):
     score: Mapped[float] = mapped_column(Float)
     answers: Mapped[dict[str, Any]] = mapped_column(JSON)
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
+    student_id: Mapped[int | None] = mapped_column(Integer, nullable=True, index=True)
 
 
 class _DesignRow(_Base):
     __tablename__ = "designs"
+    __table_args__ = (UniqueConstraint("owner", "name", name="uq_designs_owner_name"),)
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
-    name: Mapped[str] = mapped_column(String(NAME_LENGTH), unique=True)
+    owner: Mapped[int] = mapped_column(Integer, default=LAB, server_default="0")
+    """The student who saved it, or :data:`LAB`."""
+    name: Mapped[str] = mapped_column(String(NAME_LENGTH))
     text: Mapped[str] = mapped_column(Text)
     rewards: Mapped[dict[str, float]] = mapped_column(JSON)
     rules: Mapped[dict[str, Any]] = mapped_column(JSON, default=dict, server_default="{}")
     """The design's world rules: ``danger``, ``slip`` and ``max_steps`` (missing: defaults)."""
+    shared: Mapped[bool] = mapped_column(Boolean, default=False, server_default=false())
+    """Shared by the teacher with the whole class."""
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
+
+
+class _SubmissionRow(_Base):
+    __tablename__ = "submissions"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    student_id: Mapped[int] = mapped_column(Integer, index=True)
+    map: Mapped[str] = mapped_column(String(NAME_LENGTH))
+    algo: Mapped[str] = mapped_column(String(40))
+    episodes: Mapped[int] = mapped_column(Integer)
+    total_return: Mapped[float] = mapped_column(Float)
+    steps: Mapped[int] = mapped_column(Integer)
+    reached_goal: Mapped[bool] = mapped_column(Boolean)
+    optimal: Mapped[bool] = mapped_column(Boolean)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
+
+
+@dataclass(frozen=True)
+class Student:
+    """A student who joined the class with a name."""
+
+    id: int
+    name: str
+    created_at: datetime
 
 
 @dataclass(frozen=True)
@@ -85,6 +135,7 @@ class QuizAttempt:
     score: float
     answers: dict[str, int | None]
     created_at: datetime
+    student_id: int | None = None
 
 
 @dataclass(frozen=True)
@@ -98,6 +149,24 @@ class Design:
     rules: dict[str, Any]
     """``danger``, ``slip`` and ``max_steps`` as saved; a rule left out means its default."""
     created_at: datetime
+    owner: int = LAB
+    shared: bool = False
+
+
+@dataclass(frozen=True)
+class Submission:
+    """A student's mini-project run: their trained robot's greedy walk on the class map."""
+
+    id: int
+    student_id: int
+    map: str
+    algo: str
+    episodes: int
+    total_return: float
+    steps: int
+    reached_goal: bool
+    optimal: bool
+    created_at: datetime
 
 
 def _aware(moment: datetime) -> datetime:
@@ -106,53 +175,123 @@ def _aware(moment: datetime) -> datetime:
     return moment.replace(tzinfo=UTC) if moment.tzinfo is None else moment.astimezone(UTC)
 
 
+def _engine(url: str) -> Engine:
+    """An engine for ``url``; SQLite gets WAL and a busy timeout, as a server needs."""
+    if not url.startswith("sqlite"):
+        return create_engine(url, pool_pre_ping=True)
+    engine = create_engine(url, connect_args={"timeout": SQLITE_BUSY_SECONDS})
+
+    @event.listens_for(engine, "connect")
+    def _pragmas(connection: Any, _record: Any) -> None:
+        cursor = connection.cursor()
+        # WAL: readers never wait for the writer, and a killed process loses no commit.
+        if ":memory:" not in url:
+            cursor.execute("PRAGMA journal_mode=WAL")
+        cursor.execute(f"PRAGMA busy_timeout={int(SQLITE_BUSY_SECONDS * 1000)}")
+        cursor.execute("PRAGMA synchronous=FULL")
+        cursor.close()
+
+    return engine
+
+
 class Store:
-    """Quiz attempts and designs in one SQL database (tables are created on first use)."""
+    """Students, quiz attempts, designs and submissions in one SQL database.
+
+    Opening a store brings its database to this version's schema with the shipped
+    migrations (:mod:`rewardlab.store.migrate`): a new one is created, one made by an
+    earlier release is upgraded in place.
+    """
 
     def __init__(self, url: str | None = None) -> None:
         self.url = url or default_database_url()
         if self.url.startswith("sqlite:///") and ":memory:" not in self.url:
             Path(self.url.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
-        self.engine: Engine = create_engine(self.url)
-        _Base.metadata.create_all(self.engine)
-        self._check_columns()
-
-    def _check_columns(self) -> None:
-        # create_all leaves an existing table as it is, so a database made by an earlier
-        # version would fail later with a raw SQL error on the first query that names a
-        # new column. Say so now, in words.
-        found = inspect(self.engine)
-        for table in _Base.metadata.sorted_tables:
-            have = {column["name"] for column in found.get_columns(table.name)}
-            missing = [column.name for column in table.columns if column.name not in have]
-            if missing:
-                where = self.engine.url.render_as_string(hide_password=True)
-                self.engine.dispose()
-                raise StoreSchemaError(
-                    f"the database at {where} was made by an earlier rewardlab: its "
-                    f"{table.name} table has no {', '.join(missing)} column; move that "
-                    f"database aside (or point ${DATABASE_URL_VARIABLE} at a new one) and "
-                    "the lab creates a fresh one"
-                )
+        self.engine: Engine = _engine(self.url)
+        try:
+            migrate.upgrade(self.engine)
+        except BaseException:
+            self.engine.dispose()
+            raise
 
     def close(self) -> None:
         self.engine.dispose()
 
-    def add_attempt(self, name: str, score: float, answers: dict[str, int | None]) -> QuizAttempt:
+    def _session(self) -> Session:
+        return Session(self.engine, expire_on_commit=False)
+
+    # Students ---------------------------------------------------------------------------
+
+    def add_student(self, name: str) -> Student:
+        """A new student called ``name``.
+
+        Raises:
+            NameTakenError: someone in the class already has that name.
+        """
+        row = _StudentRow(name=name[:NAME_LENGTH], created_at=datetime.now(UTC))
+        try:
+            with self._session() as session:
+                session.add(row)
+                session.commit()
+        except IntegrityError:
+            raise NameTakenError(
+                f"someone in this class is already called {name!r}; add an initial or a "
+                "number to tell you apart",
+                field="name",
+            ) from None
+        return _student(row)
+
+    def student(self, student_id: int) -> Student | None:
+        with self._session() as session:
+            row = session.get(_StudentRow, student_id)
+            return None if row is None else _student(row)
+
+    def students(self) -> list[Student]:
+        with self._session() as session:
+            rows = session.scalars(select(_StudentRow).order_by(_StudentRow.name))
+            return [_student(row) for row in rows]
+
+    # Quiz attempts ------------------------------------------------------------------------
+
+    def add_attempt(
+        self,
+        name: str,
+        score: float,
+        answers: dict[str, int | None],
+        student_id: int | None = None,
+    ) -> QuizAttempt:
         """Store one graded attempt and return it with its id and time."""
         row = _AttemptRow(
-            name=name[:NAME_LENGTH], score=score, answers=answers, created_at=datetime.now(UTC)
+            name=name[:NAME_LENGTH],
+            score=score,
+            answers=answers,
+            created_at=datetime.now(UTC),
+            student_id=student_id,
         )
-        with Session(self.engine, expire_on_commit=False) as session:
+        with self._session() as session:
             session.add(row)
             session.commit()
         return _attempt(row)
 
-    def attempts(self, limit: int = 20, offset: int = 0) -> list[QuizAttempt]:
-        """The newest attempts first: ``limit`` of them from ``offset``."""
-        query = select(_AttemptRow).order_by(_AttemptRow.id.desc()).offset(offset).limit(limit)
-        with Session(self.engine) as session:
+    def attempts(
+        self, limit: int | None = 20, offset: int = 0, *, student_id: int | None = None
+    ) -> list[QuizAttempt]:
+        """The newest attempts first (only ``student_id``'s, if given)."""
+        query = select(_AttemptRow).order_by(_AttemptRow.id.desc()).offset(offset)
+        if student_id is not None:
+            query = query.where(_AttemptRow.student_id == student_id)
+        if limit is not None:
+            query = query.limit(limit)
+        with self._session() as session:
             return [_attempt(row) for row in session.scalars(query)]
+
+    def count_attempts(self, *, student_id: int | None = None) -> int:
+        query = select(func.count()).select_from(_AttemptRow)
+        if student_id is not None:
+            query = query.where(_AttemptRow.student_id == student_id)
+        with self._session() as session:
+            return int(session.scalar(query) or 0)
+
+    # Designs ------------------------------------------------------------------------------
 
     def save_design(
         self,
@@ -160,56 +299,190 @@ class Store:
         text: str,
         rewards: dict[str, float],
         rules: dict[str, Any] | None = None,
+        owner: int = LAB,
     ) -> Design:
-        """Save a design under ``name``, replacing an earlier design of the same name.
+        """Save ``owner``'s design under ``name``, replacing their earlier one of that name.
 
-        Saving is an upsert: when two requests save a new name at once, one inserts and
-        the other, refused by the unique name, updates that row (the last one wins).
+        One upsert statement (``INSERT … ON CONFLICT DO UPDATE``): when two requests save a
+        new name at once, one inserts and the other updates that row (the last one wins).
 
         Args:
             rules: ``danger``, ``slip`` and ``max_steps``; those left out mean their defaults.
         """
+        values = {
+            "owner": owner,
+            "name": name,
+            "text": text,
+            "rewards": rewards,
+            "rules": dict(rules or {}),
+            "created_at": datetime.now(UTC),
+        }
+        dialect = self.engine.dialect.name
+        if dialect not in ("sqlite", "postgresql"):
+            return self._save_design_by_retry(values)
+        insert = sqlite_insert if dialect == "sqlite" else postgresql_insert
+        statement = insert(_DesignRow).values(**values, shared=False)
+        changed = ("text", "rewards", "rules", "created_at")
+        statement = statement.on_conflict_do_update(
+            index_elements=["owner", "name"],
+            set_={column: statement.excluded[column] for column in changed},
+        )
+        with self._session() as session:
+            session.execute(statement)
+            row = session.scalars(
+                select(_DesignRow).where(_DesignRow.owner == owner, _DesignRow.name == name)
+            ).one()
+            session.commit()
+        return _design(row)
+
+    def _save_design_by_retry(self, values: dict[str, Any]) -> Design:
+        # Other databases: read, then insert or update; a lost race for a new name is
+        # refused by the unique constraint and the next round updates the winner's row.
         for attempt in range(SAVE_ATTEMPTS):
             try:
-                with Session(self.engine, expire_on_commit=False) as session:
-                    row = session.scalar(select(_DesignRow).where(_DesignRow.name == name))
+                with self._session() as session:
+                    row = session.scalar(
+                        select(_DesignRow).where(
+                            _DesignRow.owner == values["owner"], _DesignRow.name == values["name"]
+                        )
+                    )
                     if row is None:
-                        row = _DesignRow(name=name)
+                        row = _DesignRow(owner=values["owner"], name=values["name"])
                         session.add(row)
-                    row.text, row.rewards, row.rules = text, rewards, dict(rules or {})
-                    row.created_at = datetime.now(UTC)
+                    row.text, row.rewards, row.rules = (
+                        values["text"],
+                        values["rewards"],
+                        values["rules"],
+                    )
+                    row.created_at = values["created_at"]
                     session.commit()
                 return _design(row)
             except IntegrityError:
-                # Another request inserted this name between our read and our write: the
-                # next round finds its row and updates it.
                 if attempt == SAVE_ATTEMPTS - 1:
                     raise
         raise AssertionError("unreachable")
 
-    def designs(self, limit: int | None = None, offset: int = 0) -> list[Design]:
-        """Saved designs by name (then id): ``limit`` of them from ``offset`` (None: all)."""
-        query = select(_DesignRow).order_by(_DesignRow.name, _DesignRow.id).offset(offset)
+    def _visible(self, owner: int | None) -> Any:
+        """Designs ``owner`` may see: their own and the shared ones (None: every design)."""
+        if owner is None:
+            return True
+        return (_DesignRow.owner == owner) | _DesignRow.shared.is_(True)
+
+    def designs(
+        self, limit: int | None = None, offset: int = 0, *, owner: int | None = None
+    ) -> list[Design]:
+        """Designs by name (then id), ``limit`` from ``offset``: ``owner``'s and shared ones.
+
+        ``owner=None`` lists every design (the teacher's view).
+        """
+        query = (
+            select(_DesignRow)
+            .where(self._visible(owner))
+            .order_by(_DesignRow.name, _DesignRow.id)
+            .offset(offset)
+        )
         if limit is not None:
             query = query.limit(limit)
-        with Session(self.engine) as session:
+        with self._session() as session:
             return [_design(row) for row in session.scalars(query)]
 
-    def count_designs(self) -> int:
-        with Session(self.engine) as session:
-            return int(session.scalar(select(func.count()).select_from(_DesignRow)) or 0)
+    def count_designs(self, *, owner: int | None = None) -> int:
+        query = select(func.count()).select_from(_DesignRow).where(self._visible(owner))
+        with self._session() as session:
+            return int(session.scalar(query) or 0)
 
     def design(self, design_id: int) -> Design | None:
-        with Session(self.engine) as session:
+        with self._session() as session:
             row = session.get(_DesignRow, design_id)
             return None if row is None else _design(row)
 
+    def share_design(self, design_id: int, shared: bool) -> Design | None:
+        """Share a design with the class, or take it down (None: no such design)."""
+        with self._session() as session:
+            row = session.get(_DesignRow, design_id)
+            if row is None:
+                return None
+            row.shared = shared
+            session.commit()
+            return _design(row)
+
+    def delete_design(self, design_id: int) -> bool:
+        with self._session() as session:
+            gone = session.execute(delete(_DesignRow).where(_DesignRow.id == design_id))
+            session.commit()
+            return bool(getattr(gone, "rowcount", 0))
+
+    # Submissions --------------------------------------------------------------------------
+
+    def add_submission(
+        self,
+        student_id: int,
+        map_name: str,
+        algo: str,
+        episodes: int,
+        total_return: float,
+        steps: int,
+        reached_goal: bool,
+        optimal: bool,
+    ) -> Submission:
+        row = _SubmissionRow(
+            student_id=student_id,
+            map=map_name[:NAME_LENGTH],
+            algo=algo,
+            episodes=episodes,
+            total_return=total_return,
+            steps=steps,
+            reached_goal=reached_goal,
+            optimal=optimal,
+            created_at=datetime.now(UTC),
+        )
+        with self._session() as session:
+            session.add(row)
+            session.commit()
+        return _submission(row)
+
+    def submissions(self, *, student_id: int | None = None) -> list[Submission]:
+        """Newest first; only ``student_id``'s if given."""
+        query = select(_SubmissionRow).order_by(_SubmissionRow.id.desc())
+        if student_id is not None:
+            query = query.where(_SubmissionRow.student_id == student_id)
+        with self._session() as session:
+            return [_submission(row) for row in session.scalars(query)]
+
+
+def _student(row: _StudentRow) -> Student:
+    return Student(row.id, row.name, _aware(row.created_at))
+
 
 def _attempt(row: _AttemptRow) -> QuizAttempt:
-    return QuizAttempt(row.id, row.name, row.score, dict(row.answers), _aware(row.created_at))
+    return QuizAttempt(
+        row.id, row.name, row.score, dict(row.answers), _aware(row.created_at), row.student_id
+    )
 
 
 def _design(row: _DesignRow) -> Design:
     return Design(
-        row.id, row.name, row.text, dict(row.rewards), dict(row.rules or {}), _aware(row.created_at)
+        row.id,
+        row.name,
+        row.text,
+        dict(row.rewards),
+        dict(row.rules or {}),
+        _aware(row.created_at),
+        row.owner,
+        bool(row.shared),
+    )
+
+
+def _submission(row: _SubmissionRow) -> Submission:
+    return Submission(
+        row.id,
+        row.student_id,
+        row.map,
+        row.algo,
+        row.episodes,
+        row.total_return,
+        row.steps,
+        bool(row.reached_goal),
+        bool(row.optimal),
+        _aware(row.created_at),
     )
