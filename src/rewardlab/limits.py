@@ -78,3 +78,7 @@ ORPHAN_SECONDS = 60.0
 """A temporary file a killed save left behind is removed by a later save once this old."""
 SQLITE_BUSY_SECONDS = 30.0
 """How long a SQLite write waits for another process's write to finish (its busy timeout)."""
+SESSION_DAYS = 30
+"""How long a student's signed cookie stays valid."""
+TEACHER_POLL_SECONDS = 3
+"""How often the teacher's view asks for the class's latest work."""

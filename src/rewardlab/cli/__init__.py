@@ -12,6 +12,7 @@ import typer
 
 from rewardlab.cli import activity as _activity
 from rewardlab.cli import bench as _bench
+from rewardlab.cli import classroom as _classroom
 from rewardlab.cli import examples as _examples
 from rewardlab.cli import experiment as _experiment
 from rewardlab.cli import lab as _lab
@@ -37,6 +38,7 @@ app.command()(_maps.solve)
 app.command()(_examples.examples)
 app.command()(_train.train)
 app.command()(_lab.lab)
+app.command()(_classroom.classroom)
 app.command()(_play.play)
 app.command()(_quiz.quiz)
 app.command()(_activity.activity)

@@ -28,8 +28,10 @@ def lab(
     import uvicorn
 
     from rewardlab.web import Settings, create_app
+    from rewardlab.web.security import host_names
 
-    settings = Settings()
+    # The lab answers only to its own address's names (no DNS rebinding from other sites).
+    settings = Settings(allowed_hosts=host_names(host))
     server = uvicorn.Server(uvicorn.Config(create_app(settings), host=host, port=port))
     shown_host = f"[{host}]" if ":" in host else host
     url = f"http://{'127.0.0.1' if host in ('0.0.0.0', '::') else shown_host}:{port}/"

@@ -13,7 +13,7 @@ from fastapi.staticfiles import StaticFiles
 
 from rewardlab import __version__
 from rewardlab.store import Store
-from rewardlab.web import errors, security
+from rewardlab.web import classroom, errors, security
 from rewardlab.web.bodysize import BodySizeLimit
 from rewardlab.web.pool import TrainingPool
 from rewardlab.web.routers import designs, examples, maps, meta, quiz, train
@@ -59,6 +59,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     errors.install(app)
     for module in (meta, maps, train, quiz, designs, examples):
         app.include_router(module.router)
+    classroom.install(app)  # students and the teacher's view (404 outside classroom mode)
     # The page ships inside the package, so it is found wherever the lab is installed. It is
     # mounted under /static rather than at /, where it would answer every wrong-method
     # request to the API as a missing file.

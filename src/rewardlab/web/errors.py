@@ -19,7 +19,7 @@ from starlette.exceptions import HTTPException
 
 from rewardlab.agents.config import SCHEDULES
 from rewardlab.agents.learners import ALGORITHMS
-from rewardlab.errors import RewardLabError
+from rewardlab.errors import NameTakenError, RewardLabError
 from rewardlab.limits import MAX_BODY_BYTES, NAME_LENGTH
 from rewardlab.web.fields import FIELDS
 from rewardlab.web.pool import RefusedError
@@ -44,8 +44,13 @@ REFUSALS: dict[int, dict[str, Any]] = {
         "model": ErrorOut,
         "description": "The body is not valid JSON, names a key twice, or the Host is unknown",
     },
+    401: {
+        "model": ErrorOut,
+        "description": "Join the class first, or the teacher's token is missing or wrong",
+    },
     404: {"model": ErrorOut, "description": "Nothing by that name or id; `field` names it"},
     405: {"model": ErrorOut, "description": "Not a method this path takes", "headers": _ALLOW},
+    409: {"model": ErrorOut, "description": "The name is already someone else's; `field` names it"},
     413: {
         "model": ErrorOut,
         "description": f"The body is larger than {MAX_BODY_BYTES // 1024} KiB",
@@ -200,7 +205,9 @@ async def _invalid_request(request: Request, error: Exception) -> JSONResponse:
 async def _lab_error(request: Request, error: Exception) -> JSONResponse:
     assert isinstance(error, RewardLabError)
     detail = [{"loc": ["body", error.field], "msg": str(error), "type": type(error).__name__}]
-    return _refusal(422, error.field, str(error), detail)
+    return _refusal(
+        409 if isinstance(error, NameTakenError) else 422, error.field, str(error), detail
+    )
 
 
 async def _refused(request: Request, error: Exception) -> JSONResponse:

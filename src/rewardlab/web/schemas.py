@@ -192,6 +192,59 @@ class TrainIn(WorldIn):
     trace: Annotated[int, FIELDS["trace"].field(), _AS_WHOLE] = DEFAULT_TRACE
 
 
+class SubmitIn(_Strict):
+    """The mini project's run on the class map: the learner and its settings."""
+
+    algo: Algorithm = "q_learning"
+    episodes: Annotated[int, FIELDS["episodes"].field(), _AS_WHOLE] = 500
+    seed: Annotated[int, FIELDS["seed"].field(), _AS_WHOLE] = 0
+    alpha: Annotated[float, FIELDS["alpha"].field()] = 0.1
+    gamma: Gamma = 0.9
+    epsilon: Annotated[float, FIELDS["epsilon"].field()] = 0.1
+    schedule: Schedule = "constant"
+    epsilon_min: Annotated[float, FIELDS["epsilon_min"].field()] = 0.01
+    temperature: Annotated[float, FIELDS["temperature"].field()] = 1.0
+
+
+class StudentOut(BaseModel):
+    id: int
+    name: str
+
+
+class SubmissionOut(BaseModel):
+    """A student's trained robot on the class map: its greedy walk's return and steps."""
+
+    id: int
+    student: str
+    map: str
+    algo: str
+    episodes: int
+    total_return: float
+    steps: int
+    reached_goal: bool
+    optimal: bool
+    created_at: datetime
+
+
+class ShareIn(_Strict):
+    shared: bool
+    """True: every student sees the design; false: it is taken down (only its owner sees it)."""
+
+
+class ClassOut(BaseModel):
+    """The teacher's view of the class (``GET /api/teacher/class``)."""
+
+    students: list[dict[str, Any]]
+    """Per student: attempts, latest and best score, latest verdict per question, best robot."""
+    questions: list[dict[str, Any]]
+    """Per question: right, wrong, blank among the students' latest attempts, the section."""
+    submissions: list[SubmissionOut]
+    designs: list[dict[str, Any]]
+    attempts: int
+    poll_seconds: int
+    pool: dict[str, int]
+
+
 class ConfigOut(BaseModel):
     """The hyper-parameters a run used (:class:`rewardlab.agents.config.TDConfig`)."""
 
@@ -342,6 +395,8 @@ class AttemptOut(BaseModel):
 
 class AttemptListOut(BaseModel):
     attempts: list[AttemptOut]
+    total: int | None = None
+    """How many attempts there are in all (in classroom mode: this student's)."""
 
 
 class DesignIn(_Strict):
@@ -360,6 +415,10 @@ class DesignOut(BaseModel):
 
     id: int
     name: str
+    shared: bool = False
+    """Shared by the teacher with the whole class."""
+    mine: bool = True
+    """Saved by the student asking (always true outside classroom mode)."""
     text: str
     rewards: dict[str, float]
     danger: DangerChoice

@@ -25,3 +25,13 @@ class Settings:
     train_burst: int = limits.TRAIN_BURST
     allowed_hosts: tuple[str, ...] = field(default_factory=lambda: host_names(test_client=True))
     """Host names the lab answers (``*``: any); the CLI adds its bind address and ``--name``."""
+    classroom: bool = False
+    """Classroom mode: students join with a name and see only their own work; a teacher's
+    view behind ``teacher_token``. Off, the lab serves one learner as it always has."""
+    teacher_token: str | None = None
+    """The secret in the teacher's address; without one the teacher's view is closed."""
+    session_secret: str | None = None
+    """Signs the students' cookies; by default ``$REWARDLAB_SESSION_SECRET`` or a secret made
+    once and kept in the lab's data directory (so every worker agrees)."""
+    class_map: str = "classroom"
+    """The built-in map of the mini project ("Robot Path Learner")."""

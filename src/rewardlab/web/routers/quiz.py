@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 
 from rewardlab.lessons.quiz import MARK_BLANK, MARK_RIGHT, MARK_WRONG, QUESTIONS, grade
+from rewardlab.web import classroom
 from rewardlab.web.deps import StoreDep
 from rewardlab.web.errors import refusals
 from rewardlab.web.schemas import AttemptListOut, GradeIn, GradeOut, QuizOut
@@ -28,19 +29,29 @@ def questions() -> dict[str, Any]:
 @router.post(
     "/grade",
     response_model=GradeOut,
-    responses=refusals(400, 422),
+    responses=refusals(400, 401, 422),
     description=(
         f"Score an attempt ({MARK_RIGHT:+g} right, {MARK_WRONG:+g} wrong, {MARK_BLANK:g} "
         "blank), store it, and explain each answer."
     ),
 )
-def grade_attempt(attempt: GradeIn, store: StoreDep) -> dict[str, Any]:
+def grade_attempt(attempt: GradeIn, request: Request, store: StoreDep) -> dict[str, Any]:
     result = grade(attempt.answers)
-    stored = store.add_attempt(attempt.name.strip(), result.score, attempt.answers)
+    # In classroom mode the attempt is the signed-in student's, under their name.
+    student = classroom.signed_in_student(request, store)
+    name = attempt.name.strip() if student is None else student.name
+    stored = store.add_attempt(
+        name, result.score, attempt.answers, None if student is None else student.id
+    )
     return {**result.to_dict(), "attempt_id": stored.id}
 
 
-@router.get("/attempts", response_model=AttemptListOut)
-def attempts(store: StoreDep) -> dict[str, Any]:
-    """The 20 most recent attempts, newest first."""
-    return {"attempts": store.attempts()}
+@router.get("/attempts", response_model=AttemptListOut, responses=refusals(401))
+def attempts(request: Request, store: StoreDep) -> dict[str, Any]:
+    """The 20 most recent attempts, newest first (in classroom mode: the student's own)."""
+    student = classroom.signed_in_student(request, store)
+    mine = None if student is None else student.id
+    return {
+        "attempts": store.attempts(student_id=mine),
+        "total": store.count_attempts(student_id=mine),
+    }

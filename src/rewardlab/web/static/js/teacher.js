@@ -1,0 +1,151 @@
+// The teacher's view: polls the class while it works. The token comes from the address's
+// fragment (#token=…), which the browser never sends to the server, and goes in a header.
+
+const status = document.querySelector("#teacher-status");
+
+function token() {
+  const fromHash = new URLSearchParams(location.hash.slice(1)).get("token");
+  if (fromHash) sessionStorage.setItem("rewardlab-teacher-token", fromHash);
+  return fromHash || sessionStorage.getItem("rewardlab-teacher-token") || "";
+}
+
+async function call(path, options = {}) {
+  const response = await fetch(path, {
+    ...options,
+    headers: { ...(options.headers || {}), authorization: `Bearer ${token()}` },
+  });
+  if (!response.ok) {
+    const payload = await response.json().catch(() => ({}));
+    const error = new Error(payload.message || response.statusText);
+    error.status = response.status;
+    throw error;
+  }
+  return response;
+}
+
+function cell(text) {
+  const td = document.createElement("td");
+  td.textContent = text === null || text === undefined ? "—" : String(text);
+  return td;
+}
+
+function row(cells) {
+  const tr = document.createElement("tr");
+  tr.append(...cells.map((value) => (value instanceof Node ? wrap(value) : cell(value))));
+  return tr;
+}
+
+function wrap(node) {
+  const td = document.createElement("td");
+  td.append(node);
+  return td;
+}
+
+function yesNo(value) {
+  return value ? "yes" : "no";
+}
+
+function fill(testid, rows, empty) {
+  const body = document.querySelector(`[data-testid=${testid}] tbody`);
+  if (!rows.length) {
+    const tr = document.createElement("tr");
+    const td = cell(empty);
+    td.colSpan = 8;
+    tr.append(td);
+    body.replaceChildren(tr);
+    return;
+  }
+  body.replaceChildren(...rows);
+}
+
+function sectionLink(question) {
+  const link = document.createElement("a");
+  link.href = `/#s${question.section.replace(".", "-")}`;
+  link.textContent = `${question.section} ${question.section_title}`;
+  return link;
+}
+
+function designActions(design) {
+  const box = document.createElement("span");
+  const share = document.createElement("button");
+  share.type = "button";
+  share.textContent = design.shared ? "Take down" : "Share with the class";
+  share.addEventListener("click", () => act(`/api/teacher/designs/${design.id}/share`, {
+    method: "POST",
+    headers: { "content-type": "application/json" },
+    body: JSON.stringify({ shared: !design.shared }),
+  }));
+  const remove = document.createElement("button");
+  remove.type = "button";
+  remove.textContent = "Delete";
+  remove.addEventListener("click", () => {
+    if (confirm(`Delete the design “${design.name}” for good?`)) act(`/api/teacher/designs/${design.id}`, { method: "DELETE" });
+  });
+  box.append(share, " ", remove);
+  return box;
+}
+
+async function act(path, options) {
+  try {
+    await call(path, options);
+    await refresh();
+  } catch (error) {
+    status.textContent = `That did not work: ${error.message}`;
+  }
+}
+
+function show(data) {
+  const questions = [...data.questions].sort((a, b) => b.wrong - a.wrong || a.id.localeCompare(b.id));
+  fill("teacher-questions", questions.map((q) => row([
+    `${q.id}. ${q.text}`, q.wrong, q.correct, q.blank, sectionLink(q), q.wrong_by.join(", ") || "—",
+  ])), "No quiz attempts yet.");
+  fill("teacher-students", data.students.map((s) => row([
+    s.name, s.attempts, s.latest_score, s.best_score,
+    s.submission ? s.submission.total_return : null,
+    s.submission ? s.submission.steps : null,
+    s.submission ? yesNo(s.submission.optimal) : null,
+  ])), "Nobody has joined yet.");
+  fill("teacher-submissions", data.submissions.map((s) => row([
+    s.student, s.map, s.algo, s.episodes, s.total_return, s.steps, yesNo(s.reached_goal), yesNo(s.optimal),
+  ])), "No robots handed in yet.");
+  fill("teacher-designs", data.designs.map((d) => row([
+    d.name, d.owner, yesNo(d.shared), designActions(d),
+  ])), "No designs saved yet.");
+  const time = new Date().toLocaleTimeString();
+  status.textContent = `Updated ${time}: ${data.students.length} students, ${data.attempts} quiz attempts, ${data.submissions.length} robots.`;
+  document.body.dataset.ready = "yes";
+}
+
+let pollSeconds = 3;
+
+async function refresh() {
+  const data = await (await call("/api/teacher/class")).json();
+  pollSeconds = data.poll_seconds || pollSeconds;
+  show(data);
+}
+
+async function poll() {
+  try {
+    await refresh();
+  } catch (error) {
+    status.textContent = error.status === 401
+      ? "This page needs the teacher's address that `rewardlab classroom` printed (it ends in #token=…)."
+      : `The class could not be loaded: ${error.message}. Trying again…`;
+  }
+  setTimeout(poll, pollSeconds * 1000);
+}
+
+document.querySelector("#teacher-export").addEventListener("click", async () => {
+  try {
+    const blob = await (await call("/api/teacher/export.csv")).blob();
+    const link = document.createElement("a");
+    link.href = URL.createObjectURL(blob);
+    link.download = "rewardlab-class.csv";
+    link.click();
+    URL.revokeObjectURL(link.href);
+  } catch (error) {
+    status.textContent = `The export did not work: ${error.message}`;
+  }
+});
+
+poll();
