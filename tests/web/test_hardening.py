@@ -159,3 +159,12 @@ def test_the_design_list_comes_in_pages(client: TestClient) -> None:
     for bad in ({"limit": 0}, {"limit": MAX_PAGE_SIZE + 1}, {"offset": -1}):
         answer = client.get("/api/designs", params=bad)
         assert answer.status_code == 422 and answer.json()["field"] in bad
+
+
+def test_the_pages_files_come_with_an_etag_and_revalidate(client: TestClient) -> None:
+    first = client.get("/static/js/main.js")
+    assert first.status_code == 200 and first.headers["content-type"].startswith("text/javascript")
+    again = client.get("/static/js/main.js", headers={"if-none-match": first.headers["etag"]})
+    assert again.status_code == 304 and again.content == b""
+    assert client.get("/static/js/absent.js").status_code == 404
+    assert client.get("/static/../app.py").status_code == 404

@@ -94,6 +94,8 @@ def classroom(
             room.SECRET_VARIABLE: room.session_secret(),
             room.HOSTS_VARIABLE: ",".join(host_names(host, extra)),
             room.MAP_VARIABLE: map_name,
+            # The cores shared out: N workers each with every core's threads would be N×.
+            room.TRAIN_WORKERS_VARIABLE: str(max(1, (os.cpu_count() or 1) // workers)),
         }
     )
     Store(database).close()  # create or upgrade the database once, before any worker starts

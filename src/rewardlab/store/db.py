@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import os
+import threading
+from collections.abc import Iterator
+from contextlib import AbstractContextManager, contextmanager, nullcontext
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
@@ -185,10 +188,13 @@ def _engine(url: str) -> Engine:
     def _pragmas(connection: Any, _record: Any) -> None:
         cursor = connection.cursor()
         # WAL: readers never wait for the writer, and a killed process loses no commit.
+        # synchronous=NORMAL syncs the WAL at checkpoints, not at every commit: a commit
+        # survives the process being killed (kill -9), though a power cut may lose the
+        # last few; a class saving quizzes at once would otherwise queue behind fsync.
         if ":memory:" not in url:
             cursor.execute("PRAGMA journal_mode=WAL")
+            cursor.execute("PRAGMA synchronous=NORMAL")
         cursor.execute(f"PRAGMA busy_timeout={int(SQLITE_BUSY_SECONDS * 1000)}")
-        cursor.execute("PRAGMA synchronous=FULL")
         cursor.close()
 
     return engine
@@ -207,6 +213,11 @@ class Store:
         if self.url.startswith("sqlite:///") and ":memory:" not in self.url:
             Path(self.url.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
         self.engine: Engine = _engine(self.url)
+        # SQLite lets one writer in at a time and makes the others retry with growing
+        # sleeps: forty request threads writing at once queue far longer that way than in
+        # line behind one lock. Other databases queue writers fairly themselves.
+        sqlite = self.engine.dialect.name == "sqlite"
+        self._writing: AbstractContextManager[Any] = threading.Lock() if sqlite else nullcontext()
         try:
             migrate.upgrade(self.engine)
         except BaseException:
@@ -219,6 +230,12 @@ class Store:
     def _session(self) -> Session:
         return Session(self.engine, expire_on_commit=False)
 
+    @contextmanager
+    def _write(self) -> Iterator[Session]:
+        """A session for one write transaction, in line behind this process's other writes."""
+        with self._writing, self._session() as session:
+            yield session
+
     # Students ---------------------------------------------------------------------------
 
     def add_student(self, name: str) -> Student:
@@ -229,7 +246,7 @@ class Store:
         """
         row = _StudentRow(name=name[:NAME_LENGTH], created_at=datetime.now(UTC))
         try:
-            with self._session() as session:
+            with self._write() as session:
                 session.add(row)
                 session.commit()
         except IntegrityError:
@@ -267,7 +284,7 @@ class Store:
             created_at=datetime.now(UTC),
             student_id=student_id,
         )
-        with self._session() as session:
+        with self._write() as session:
             session.add(row)
             session.commit()
         return _attempt(row)
@@ -327,7 +344,7 @@ class Store:
             index_elements=["owner", "name"],
             set_={column: statement.excluded[column] for column in changed},
         )
-        with self._session() as session:
+        with self._write() as session:
             session.execute(statement)
             row = session.scalars(
                 select(_DesignRow).where(_DesignRow.owner == owner, _DesignRow.name == name)
@@ -340,7 +357,7 @@ class Store:
         # refused by the unique constraint and the next round updates the winner's row.
         for attempt in range(SAVE_ATTEMPTS):
             try:
-                with self._session() as session:
+                with self._write() as session:
                     row = session.scalar(
                         select(_DesignRow).where(
                             _DesignRow.owner == values["owner"], _DesignRow.name == values["name"]
@@ -398,7 +415,7 @@ class Store:
 
     def share_design(self, design_id: int, shared: bool) -> Design | None:
         """Share a design with the class, or take it down (None: no such design)."""
-        with self._session() as session:
+        with self._write() as session:
             row = session.get(_DesignRow, design_id)
             if row is None:
                 return None
@@ -407,7 +424,7 @@ class Store:
             return _design(row)
 
     def delete_design(self, design_id: int) -> bool:
-        with self._session() as session:
+        with self._write() as session:
             gone = session.execute(delete(_DesignRow).where(_DesignRow.id == design_id))
             session.commit()
             return bool(getattr(gone, "rowcount", 0))
@@ -436,7 +453,7 @@ class Store:
             optimal=optimal,
             created_at=datetime.now(UTC),
         )
-        with self._session() as session:
+        with self._write() as session:
             session.add(row)
             session.commit()
         return _submission(row)

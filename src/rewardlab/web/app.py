@@ -9,7 +9,6 @@ from importlib.resources import files
 
 from fastapi import FastAPI
 from fastapi.responses import HTMLResponse
-from fastapi.staticfiles import StaticFiles
 
 from rewardlab import __version__
 from rewardlab.store import Store
@@ -18,6 +17,7 @@ from rewardlab.web.bodysize import BodySizeLimit
 from rewardlab.web.pool import TrainingPool
 from rewardlab.web.routers import designs, examples, maps, meta, quiz, train
 from rewardlab.web.settings import Settings
+from rewardlab.web.staticcache import CachedStaticFiles
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -69,7 +69,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def index() -> str:
         return page
 
-    app.mount("/static", StaticFiles(packages=[("rewardlab.web", "static")]), name="static")
+    static = CachedStaticFiles(packages=[("rewardlab.web", "static")])
+    app.mount("/static", static, name="static")
     app.add_middleware(security.JsonBodies)  # inside the size limit: sees whole bodies
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
     security.install(app, settings.allowed_hosts)  # outermost: every answer gets the headers

@@ -269,6 +269,7 @@ def install(app: FastAPI) -> None:
 CLASSROOM_VARIABLE = "REWARDLAB_CLASSROOM"
 HOSTS_VARIABLE = "REWARDLAB_ALLOWED_HOSTS"
 MAP_VARIABLE = "REWARDLAB_CLASS_MAP"
+TRAIN_WORKERS_VARIABLE = "REWARDLAB_TRAIN_WORKERS"
 
 
 def settings_from_environment() -> Any:
@@ -281,6 +282,7 @@ def settings_from_environment() -> Any:
         teacher_token=os.environ.get(TOKEN_VARIABLE) or None,
         session_secret=os.environ.get(SECRET_VARIABLE) or None,
         class_map=os.environ.get(MAP_VARIABLE) or "classroom",
+        train_workers=int(os.environ.get(TRAIN_WORKERS_VARIABLE) or 0),
     )
     return dataclasses.replace(settings, allowed_hosts=hosts) if hosts else settings
 

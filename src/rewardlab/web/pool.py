@@ -29,6 +29,15 @@ T = TypeVar("T")
 
 POLL_SECONDS = 0.05
 """How often a waiting request looks whether its client is still there."""
+ADMISSION_MARGIN = 1.5
+"""A job is refused at once when the wait it can expect, times this, passes its deadline
+(run times grow as the queue does, so the estimate runs low)."""
+MEAN_WEIGHT = 0.2
+"""Weight of the newest run in the moving average of run times."""
+SWITCH_INTERVAL = 0.001
+"""Seconds a thread holds the GIL before handing it on (CPython's default is 0.005). The
+training threads' Python (packaging a run) would otherwise keep the event loop waiting up
+to 5 ms at every hand-off, which adds up to a slow page while a class trains."""
 
 
 class RefusedError(Exception):
@@ -115,6 +124,9 @@ class TrainingPool:
         self.deadline = deadline
         self.rate = RateLimit(rate_per_minute, burst)
         self.counts = PoolCounts()
+        self._mean_seconds = 0.0
+        """A moving average of how long a job runs, to refuse at once one that would wait
+        past its deadline."""
         self._in = 0
         self._lock = threading.Lock()
         self._executor: ThreadPoolExecutor | None = None
@@ -131,16 +143,34 @@ class TrainingPool:
         return self._in
 
     def warm_up(self) -> None:
-        """Compile (or load from numba's cache) the kernel now, not on the first request."""
+        """Compile (or load from numba's cache) the kernel now, not on the first request.
+
+        Also shortens the GIL's switch interval (:data:`SWITCH_INTERVAL`) for this process.
+        """
+        import sys
+
         from rewardlab.engine import numba_available, numba_td_kernel
 
+        sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL))
         if numba_available():
             numba_td_kernel()
 
+    def expected_wait(self) -> float:
+        """Seconds a job submitted now would wait for a thread, from recent run times."""
+        ahead = max(0, self._in - self.workers + 1)
+        return ahead * self._mean_seconds / self.workers
+
     def submit(self, work: Callable[[Job], T], job: Job) -> Future[T]:
-        """Queue ``work(job)``, or raise :class:`RefusedError` (503) if the queue is full."""
+        """Queue ``work(job)``, or raise :class:`RefusedError` (503) if the queue is full.
+
+        The queue is full at :data:`~rewardlab.limits.TRAIN_QUEUE` waiting jobs, or sooner
+        when the jobs ahead would keep this one waiting past its deadline: then a fast
+        refusal is kinder than a slow one.
+        """
         with self._lock:
-            if self._in >= self.workers + self.queue:
+            expected = (self.expected_wait() + self._mean_seconds) * ADMISSION_MARGIN
+            late = expected > job.deadline - time.monotonic()
+            if self._in >= self.workers + self.queue or (self._in >= self.workers and late):
                 self.counts.busy += 1
                 raise RefusedError(
                     503,
@@ -151,15 +181,22 @@ class TrainingPool:
             self._in += 1
 
         def run() -> T:
+            started = time.monotonic()
+            finished = False
             try:
                 job.check()
-                return work(job)
+                result = work(job)
+                finished = True
+                return result
             except StoppedError:
                 self._count("stopped")
                 raise
             finally:
                 with self._lock:
                     self._in -= 1
+                    if finished:
+                        took = time.monotonic() - started
+                        self._mean_seconds += MEAN_WEIGHT * (took - self._mean_seconds)
 
         return self._pool().submit(run)
 
