@@ -94,7 +94,10 @@ async function start() {
   addStyleSheet();
   const bar = element("aside", { className: "class-bar", ariaLabel: "Classroom" });
   bar.dataset.testid = "class-bar";
-  document.body.prepend(bar);
+  // After the skip link, which stays the first thing a keyboard reaches.
+  const skip = document.querySelector("body > .skip");
+  if (skip) skip.after(bar);
+  else document.body.prepend(bar);
   if (student) signedIn(bar, student, meta);
   else joinForm(bar, meta);
 }

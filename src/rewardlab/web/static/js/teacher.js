@@ -95,7 +95,9 @@ async function act(path, options) {
 }
 
 function show(data) {
-  const questions = [...data.questions].sort((a, b) => b.wrong - a.wrong || a.id.localeCompare(b.id));
+  // The most missed first; ties keep the quiz's own order.
+  const order = new Map(data.questions.map((q, index) => [q.id, index]));
+  const questions = [...data.questions].sort((a, b) => b.wrong - a.wrong || order.get(a.id) - order.get(b.id));
   fill("teacher-questions", questions.map((q) => row([
     `${q.id}. ${q.text}`, q.wrong, q.correct, q.blank, sectionLink(q), q.wrong_by.join(", ") || "—",
   ])), "No quiz attempts yet.");
