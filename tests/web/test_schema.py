@@ -27,10 +27,27 @@ APP = create_app(Settings(database_url=f"sqlite:///{Path(_DATA.name) / 'lab.sqli
 schema = schemathesis.openapi.from_asgi("/openapi.json", APP)
 
 
+# The classroom's own operations, on an app in classroom mode, with the teacher's token:
+# joining, handing in and the teacher's view must keep their schema too.
+TOKEN = "schema-test-teacher-token"
+CLASS_APP = create_app(
+    Settings(
+        database_url=f"sqlite:///{Path(_DATA.name) / 'class.sqlite3'}",
+        classroom=True,
+        teacher_token=TOKEN,
+        session_secret="schema-test-secret",
+    )
+)
+class_schema = schemathesis.openapi.from_asgi("/openapi.json", CLASS_APP).include(
+    path_regex="^/api/(class|teacher)/"
+)
+
+
 @pytest.fixture(scope="module", autouse=True)
 def _clean_up() -> Iterator[None]:
     yield
     APP.state.store.close()
+    CLASS_APP.state.store.close()
     _DATA.cleanup()
 
 
@@ -54,3 +71,17 @@ def test_every_operation_keeps_its_schema(case: Case) -> None:
         case.call_and_validate(excluded_checks=[positive_data_acceptance])
     else:
         case.call_and_validate()
+
+
+CLASS_RULES = {"POST /api/class/submit"}
+"""Handing in trains on the class map: 401 until a student has joined, whatever the body."""
+
+
+@class_schema.parametrize()
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+def test_every_classroom_operation_keeps_its_schema(case: Case) -> None:
+    headers = {"authorization": f"Bearer {TOKEN}"}
+    if case.operation.label in CLASS_RULES or case.operation.label.startswith("GET /api/class"):
+        case.call_and_validate(headers=headers, excluded_checks=[positive_data_acceptance])
+    else:
+        case.call_and_validate(headers=headers)
