@@ -12,6 +12,7 @@ import typer
 
 from rewardlab.cli import activity as _activity
 from rewardlab.cli import bench as _bench
+from rewardlab.cli import classroom as _classroom
 from rewardlab.cli import examples as _examples
 from rewardlab.cli import experiment as _experiment
 from rewardlab.cli import lab as _lab
@@ -40,6 +41,7 @@ for _command in (
     _examples.examples,
     _train.train,
     _lab.lab,
+    _classroom.classroom,
     _play.play,
     _quiz.quiz,
     _activity.activity,

@@ -19,9 +19,10 @@ from starlette.exceptions import HTTPException
 
 from rewardlab.agents.config import SCHEDULES
 from rewardlab.agents.learners import ALGORITHMS
-from rewardlab.errors import RewardLabError
-from rewardlab.limits import MAX_BODY_BYTES, MAX_MAP_TEXT
+from rewardlab.errors import NameTakenError, RewardLabError
+from rewardlab.limits import MAX_BODY_BYTES, MAX_MAP_TEXT, NAME_LENGTH
 from rewardlab.web.fields import FIELDS
+from rewardlab.web.pool import RefusedError
 from rewardlab.web.schemas import DANGER_MODES, MAP_NAMES, ErrorOut
 
 _ALLOW = {
@@ -31,15 +32,41 @@ _ALLOW = {
         "schema": {"type": "string"},
     }
 }
+_RETRY = {
+    "Retry-After": {
+        "description": "Seconds to wait before trying again",
+        "required": True,
+        "schema": {"type": "string"},
+    }
+}
 REFUSALS: dict[int, dict[str, Any]] = {
-    400: {"model": ErrorOut, "description": "The body is not valid JSON"},
+    400: {
+        "model": ErrorOut,
+        "description": "The body is not valid JSON, names a key twice, or the Host is unknown",
+    },
+    401: {
+        "model": ErrorOut,
+        "description": "Join the class first, or the teacher's token is missing or wrong",
+    },
     404: {"model": ErrorOut, "description": "Nothing by that name or id; `field` names it"},
     405: {"model": ErrorOut, "description": "Not a method this path takes", "headers": _ALLOW},
+    409: {"model": ErrorOut, "description": "The name is already someone else's; `field` names it"},
     413: {
         "model": ErrorOut,
         "description": f"The body is larger than {MAX_BODY_BYTES // 1024} KiB",
     },
+    415: {"model": ErrorOut, "description": "The body is not sent as application/json"},
     422: {"model": ErrorOut, "description": "A field breaks a rule or limit; `field` names it"},
+    429: {
+        "model": ErrorOut,
+        "description": "This student started too many training runs in a short time",
+        "headers": _RETRY,
+    },
+    503: {
+        "model": ErrorOut,
+        "description": "The training queue is full, or the run passed its deadline",
+        "headers": _RETRY,
+    },
 }
 """Every refusal the app can answer, for the OpenAPI schema; all carry :class:`ErrorOut`."""
 
@@ -84,6 +111,7 @@ FIELD_RULES: dict[str, tuple[str, str]] = {
     "danger": ("The danger rule", _one_of(DANGER_MODES)),
     "map": ("The map", _one_of(MAP_NAMES)),
     "text": ("The map text", f"1 to {MAX_MAP_TEXT} characters, one line per row like 'S . . G'"),
+    "name": ("The name", f"1 to {NAME_LENGTH} characters, not only spaces"),
 }
 """Per request field: how the page names it, and what it accepts (the schemas' limits)."""
 _REWARD_DANGER = ("The reward for entering danger", FIELDS["reward"].words())
@@ -179,7 +207,16 @@ async def _invalid_request(request: Request, error: Exception) -> JSONResponse:
 async def _lab_error(request: Request, error: Exception) -> JSONResponse:
     assert isinstance(error, RewardLabError)
     detail = [{"loc": ["body", error.field], "msg": str(error), "type": type(error).__name__}]
-    return _refusal(422, error.field, str(error), detail)
+    return _refusal(
+        409 if isinstance(error, NameTakenError) else 422, error.field, str(error), detail
+    )
+
+
+async def _refused(request: Request, error: Exception) -> JSONResponse:
+    assert isinstance(error, RefusedError)
+    detail = [{"loc": ["body"], "msg": str(error), "type": "busy"}]
+    headers = {"Retry-After": str(error.retry_after)}
+    return _refusal(error.status, None, str(error), detail, headers)
 
 
 def _jsonable(problems: Any) -> Any:
@@ -195,3 +232,4 @@ def install(app: FastAPI) -> None:
     app.add_exception_handler(RequestValidationError, _invalid_request)
     app.add_exception_handler(HTTPException, _http_error)
     app.add_exception_handler(RewardLabError, _lab_error)
+    app.add_exception_handler(RefusedError, _refused)

@@ -35,6 +35,10 @@ from rewardlab.web.fields import FIELDS
 
 DANGER_MODES: tuple[str, ...] = tuple(mode.value for mode in DangerMode)
 MAP_NAMES: tuple[str, ...] = tuple(map_names())
+NAME = r"\S"
+"""A name has something besides spaces (the handlers store it stripped)."""
+OPTIONAL_NAME = r"^$|\S"
+"""An optional name is empty, or has something besides spaces."""
 
 if TYPE_CHECKING:
     # A Literal built from a table is not a type a checker can read; to it these are names.
@@ -291,6 +295,59 @@ class TrainSeedsOut(BaseModel):
     seconds: float
 
 
+class SubmitIn(_Strict):
+    """The mini project's run on the class map: the learner and its settings."""
+
+    algo: Algorithm = "q_learning"
+    episodes: Annotated[int, FIELDS["episodes"].field(), _AS_WHOLE] = 500
+    seed: Annotated[int, FIELDS["seed"].field(), _AS_WHOLE] = 0
+    alpha: Annotated[float, FIELDS["alpha"].field()] = 0.1
+    gamma: Gamma = 0.9
+    epsilon: Annotated[float, FIELDS["epsilon"].field()] = 0.1
+    schedule: Schedule = "constant"
+    epsilon_min: Annotated[float, FIELDS["epsilon_min"].field()] = 0.01
+    temperature: Annotated[float, FIELDS["temperature"].field()] = 1.0
+
+
+class StudentOut(BaseModel):
+    id: int
+    name: str
+
+
+class SubmissionOut(BaseModel):
+    """A student's trained robot on the class map: its greedy walk's return and steps."""
+
+    id: int
+    student: str
+    map: str
+    algo: str
+    episodes: int
+    total_return: float
+    steps: int
+    reached_goal: bool
+    optimal: bool
+    created_at: datetime
+
+
+class ShareIn(_Strict):
+    shared: bool
+    """True: every student sees the design; false: it is taken down (only its owner sees it)."""
+
+
+class ClassOut(BaseModel):
+    """The teacher's view of the class (``GET /api/teacher/class``)."""
+
+    students: list[dict[str, Any]]
+    """Per student: attempts, latest and best score, latest verdict per question, best robot."""
+    questions: list[dict[str, Any]]
+    """Per question: right, wrong, blank among the students' latest attempts, the section."""
+    submissions: list[SubmissionOut]
+    designs: list[dict[str, Any]]
+    attempts: int
+    poll_seconds: int
+    pool: dict[str, int]
+
+
 class ConfigOut(BaseModel):
     """The hyper-parameters a run used (:class:`rewardlab.agents.config.TDConfig`)."""
 
@@ -429,7 +486,12 @@ class GradeIn(_Strict):
         max_length=MAX_ANSWERS,
         description="Question id → chosen option id (null or left out: blank).",
     )
-    name: str = Field("", max_length=NAME_LENGTH, description="The learner's name (optional).")
+    name: str = Field(
+        "",
+        max_length=NAME_LENGTH,
+        pattern=OPTIONAL_NAME,
+        description="The learner's name (optional; not only spaces).",
+    )
 
 
 class FeedbackOut(BaseModel):
@@ -467,12 +529,14 @@ class AttemptOut(BaseModel):
 
 class AttemptListOut(BaseModel):
     attempts: list[AttemptOut]
+    total: int | None = None
+    """How many attempts there are in all (in classroom mode: this student's)."""
 
 
 class DesignIn(_Strict):
     """A design to save: map text, its reward table and its rules (left out: defaults)."""
 
-    name: str = Field(..., min_length=1, max_length=NAME_LENGTH)
+    name: str = Field(..., min_length=1, max_length=NAME_LENGTH, pattern=NAME)
     text: MapText = Field(..., description=MAP_TEXT_RULES)
     rewards: RewardsIn = Field(default_factory=RewardsIn)
     danger: DangerChoice | None = None
@@ -485,6 +549,10 @@ class DesignOut(BaseModel):
 
     id: int
     name: str
+    shared: bool = False
+    """Shared by the teacher with the whole class."""
+    mine: bool = True
+    """Saved by the student asking (always true outside classroom mode)."""
     text: str
     rewards: dict[str, float]
     danger: DangerChoice
@@ -493,7 +561,16 @@ class DesignOut(BaseModel):
     created_at: datetime
 
 
-class DesignListOut(BaseModel):
+class PageOut(BaseModel):
+    """Where a page of a list lies: ask again with ``offset=next_offset`` for the next."""
+
+    total: int
+    limit: int
+    offset: int
+    next_offset: int | None
+
+
+class DesignListOut(PageOut):
     designs: list[DesignOut]
 
 

@@ -2,16 +2,19 @@
 
 from __future__ import annotations
 
+from functools import cache
 from typing import Any
 
-from fastapi import APIRouter, HTTPException
+from fastapi import APIRouter, HTTPException, Request
 from starlette.convertors import StringConvertor, register_url_convertor
 
 from rewardlab.envs.maps import map_names
 from rewardlab.errors import ConvergenceError
 from rewardlab.planning import value_iteration
 from rewardlab.web import worlds
+from rewardlab.web.deps import PoolDep
 from rewardlab.web.errors import refusals
+from rewardlab.web.pool import Job, client_key
 from rewardlab.web.schemas import CompileIn, MapListOut, MapOut, SolveIn, SolveOut
 
 router = APIRouter(prefix="/api", tags=["maps"])
@@ -49,18 +52,31 @@ def get_map(name: str) -> dict[str, Any]:
         raise HTTPException(
             404, detail=f"no built-in map named {name!r}; choose one of {', '.join(map_names())}"
         )
+    return _builtin_tables(name)
+
+
+@cache
+def _builtin_tables(name: str) -> dict[str, Any]:
+    # A built-in map never changes: a class opening the chapter map builds its tables once.
     return worlds.tables(worlds.builtin(name))
 
 
-@router.post("/solve", response_model=SolveOut, responses=refusals(400, 422))
-def solve(spec: SolveIn) -> dict[str, Any]:
+@router.post("/solve", response_model=SolveOut, responses=refusals(400, 422, 429, 503))
+async def solve(spec: SolveIn, request: Request, pool: PoolDep) -> dict[str, Any]:
     """Value iteration: exact values, Q-values, the optimal policy and its walk.
 
+    It runs in the training pool, with training's queue limit, deadline and rate limit.
     Refused (422, field ``gamma``) when the values never settle: with γ at or near 1 on a
     world where wandering costs nothing, which no schema can tell from the request.
     """
-    world = worlds.world_from(spec)
-    try:
-        return value_iteration(world, gamma=spec.gamma).to_dict()
-    except ConvergenceError as error:
-        raise ConvergenceError(str(error), field="gamma") from None
+
+    def work(job: Job) -> dict[str, Any]:
+        try:
+            plan = value_iteration(worlds.world_from(spec), gamma=spec.gamma)
+        except ConvergenceError as error:
+            raise ConvergenceError(str(error), field="gamma") from None
+        solved: dict[str, Any] = plan.to_dict()
+        job.check()
+        return solved
+
+    return await pool.run(client_key(request), work, request)

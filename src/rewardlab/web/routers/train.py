@@ -1,16 +1,24 @@
-"""Training on the server (8.6–8.8, 8.13, the mini project)."""
+"""Training on the server (8.6–8.8, 8.13, the mini project), in the training pool.
+
+Every run waits its turn in the pool: 503 with ``Retry-After`` when the queue is full or
+the run passes its deadline, 429 when one student starts too many.
+"""
 
 from __future__ import annotations
 
 from typing import Any
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 
+from rewardlab.agents.learners import learner
+from rewardlab.engine import numba_available
 from rewardlab.errors import ConfigError
 from rewardlab.jsonable import jsonable
 from rewardlab.limits import FULL_RUN_MAX_STEPS, LONG_EPISODES_MAX_RUN, MAX_ENV_STEPS
 from rewardlab.web import worlds
+from rewardlab.web.deps import PoolDep
 from rewardlab.web.errors import refusals
+from rewardlab.web.pool import Job, client_key
 from rewardlab.web.schemas import (
     TraceIn,
     TraceOut,
@@ -23,23 +31,27 @@ from rewardlab.web.schemas import (
 router = APIRouter(prefix="/api", tags=["train"])
 
 
-@router.post("/train", response_model=TrainOut, responses=refusals(400, 422))
-def train(spec: TrainIn) -> dict[str, Any]:
+@router.post("/train", response_model=TrainOut, responses=refusals(400, 422, 429, 503))
+async def train(spec: TrainIn, request: Request, pool: PoolDep) -> dict[str, Any]:
     """Train a tabular learner; the answer is the run's one JSON form (``train --json``)."""
-    import rewardlab
+    return await pool.run(client_key(request), lambda job: run_training(spec, job), request)
 
+
+def run_training(spec: TrainIn, job: Job | None = None) -> dict[str, Any]:
+    """Build the world, train (stopping early if ``job`` says so) and package the run."""
     world = worlds.world_from(spec)
     _check_budget(spec.episodes, world.max_steps)
-    result = _run(rewardlab, world, spec, spec.seed, spec.trace)
-    payload: dict[str, Any] = jsonable(result.to_dict())
+    payload: dict[str, Any] = jsonable(_run(world, spec, spec.seed, spec.trace, job).to_dict())
     return payload
 
 
-@router.post("/train/trace", response_model=TraceOut, responses=refusals(400, 422))
-def train_trace(spec: TraceIn) -> dict[str, Any]:
+@router.post("/train/trace", response_model=TraceOut, responses=refusals(400, 422, 429, 503))
+async def train_trace(spec: TraceIn, request: Request, pool: PoolDep) -> dict[str, Any]:
     """The same run's single updates from episode ``trace_from`` on (the update stepper)."""
-    import rewardlab
+    return await pool.run(client_key(request), lambda job: _trace(spec, job), request)
 
+
+def _trace(spec: TraceIn, job: Job) -> dict[str, Any]:
     world = worlds.world_from(spec)
     _check_budget(spec.episodes, world.max_steps)
     if spec.trace_from >= spec.episodes:
@@ -48,7 +60,7 @@ def train_trace(spec: TraceIn) -> dict[str, Any]:
             f"got {spec.trace_from}",
             field="trace_from",
         )
-    result = _run(rewardlab, world, spec, spec.seed, spec.trace, spec.trace_from)
+    result = _run(world, spec, spec.seed, spec.trace, job, spec.trace_from)
     payload: dict[str, Any] = jsonable(
         {
             "trace_from": spec.trace_from,
@@ -59,18 +71,20 @@ def train_trace(spec: TraceIn) -> dict[str, Any]:
     return payload
 
 
-@router.post("/train/seeds", response_model=TrainSeedsOut, responses=refusals(400, 422))
-def train_seeds(spec: TrainSeedsIn) -> dict[str, Any]:
+@router.post("/train/seeds", response_model=TrainSeedsOut, responses=refusals(400, 422, 429, 503))
+async def train_seeds(spec: TrainSeedsIn, request: Request, pool: PoolDep) -> dict[str, Any]:
     """The same run for ``seeds`` seeds from ``seed`` on: every seed's curve, for a mean ± band."""
-    import rewardlab
+    return await pool.run(client_key(request), lambda job: _seeds(spec, job), request)
 
+
+def _seeds(spec: TrainSeedsIn, job: Job) -> dict[str, Any]:
     world = worlds.world_from(spec)
     _check_budget(spec.episodes, world.max_steps)
     _check_seed_budget(spec.seeds, spec.episodes, world.max_steps)
     runs = []
     seconds = 0.0
     for seed in range(spec.seed, spec.seed + spec.seeds):
-        result = _run(rewardlab, world, spec, seed, 0)
+        result = _run(world, spec, seed, 0, job)
         seconds += result.seconds
         summary = result.to_dict()
         runs.append(
@@ -118,9 +132,14 @@ def _check_seed_budget(seeds: int, episodes: int, max_steps: int) -> None:
 
 
 def _run(
-    rewardlab: Any, world: Any, spec: TrainIn, seed: int, trace: int, trace_from: int = 0
+    world: Any, spec: TrainIn, seed: int, trace: int, job: Job | None, trace_from: int = 0
 ) -> Any:
-    return rewardlab.train(
+    """One training run; ``job`` (the pool's) stops it between chunks when it is cancelled."""
+    import rewardlab
+
+    # The compiled kernel: the same numbers as CPython's, in milliseconds, without the GIL.
+    compiled = numba_available() and learner(spec.algo).kernel is not None
+    result = rewardlab.train(
         world,
         algo=spec.algo,
         episodes=spec.episodes,
@@ -133,4 +152,9 @@ def _run(
         temperature=spec.temperature,
         trace=trace,
         trace_from=trace_from,
+        backend="numba" if compiled else "auto",
+        progress=None if job is None else job.check,
     )
+    if job is not None:
+        job.check()
+    return result
