@@ -31,6 +31,8 @@ SKIPPED = {
     "rewardlab lab": "serves the web lab until it is stopped",
     "rewardlab lab --port 8080 --no-browser": "serves the web lab until it is stopped",
     "rewardlab play --map chapter": "waits for keys in a terminal (tests/cli/test_play.py)",
+    "rewardlab classroom --host 0.0.0.0 --workers 2": "serves the class until it is stopped "
+    "(tests/web/test_workers.py starts it on loopback)",
 }
 """Commands run by hand only, by design, with the reason."""
 
