@@ -121,7 +121,7 @@ def test_bench_tables_stay_whole_when_written_to_a_file() -> None:
 
 
 def test_a_bad_answers_entry_says_what_answers_accepts(run: Run) -> None:
-    code, out, err = run("quiz", "--answers", "1,x,,,,,,,,")
+    code, out, err = run("quiz", "--seed", "7", "--answers", "1,x,,,,,,,,")
     assert (code, out) == (2, "")
     assert "press Enter" not in err
     assert err == (
