@@ -11,12 +11,15 @@ import pytest
 from fastapi import FastAPI
 from fastapi.testclient import TestClient
 
+from rewardlab.lessons.quiz import QUESTIONS
 from rewardlab.web import Settings, create_app
 
 TOKEN = "teacher-token-for-tests"
 TEACHER = {"authorization": f"Bearer {TOKEN}"}
 DESIGN = {"name": "my maze", "text": "S . .\n. . G"}
-RIGHT_ANSWERS = {f"q{i + 1}": a for i, a in enumerate([0, 1, 0, 0, 0, 0, 0, 2, 0, 0])}
+RIGHT_ANSWERS = {q.id: q.right().id for q in QUESTIONS}
+WRONG = {q.id: next(o.id for o in q.options if o.id != q.right().id) for q in QUESTIONS}
+"""Answers are option ids: a right one and a wrong one for each question."""
 
 
 @pytest.fixture
@@ -155,9 +158,11 @@ def test_a_student_cookie_is_not_a_teacher_token(asha: TestClient) -> None:
 def test_the_teacher_sees_results_per_student_and_per_question(
     asha: TestClient, ravi: TestClient, teacher: TestClient
 ) -> None:
-    asha.post("/api/quiz/grade", json={"answers": {**RIGHT_ANSWERS, "q6": 1}})
-    ravi.post("/api/quiz/grade", json={"answers": {**RIGHT_ANSWERS, "q6": 1, "q4": 2}})
-    ravi.post("/api/quiz/grade", json={"answers": {**RIGHT_ANSWERS, "q6": 1}})
+    asha.post("/api/quiz/grade", json={"answers": {**RIGHT_ANSWERS, "q6": WRONG["q6"]}})
+    ravi.post(
+        "/api/quiz/grade", json={"answers": {**RIGHT_ANSWERS, "q6": WRONG["q6"], "q4": WRONG["q4"]}}
+    )
+    ravi.post("/api/quiz/grade", json={"answers": {**RIGHT_ANSWERS, "q6": WRONG["q6"]}})
     view = teacher.get("/api/teacher/class").json()
     students = {s["name"]: s for s in view["students"]}
     assert students["Ravi"]["attempts"] == 2 and students["Asha"]["attempts"] == 1

@@ -41,6 +41,7 @@ LENGTHS = {
     ("DesignIn", "name"): (1, limits.NAME_LENGTH),
     ("CompileIn", "name"): (None, limits.NAME_LENGTH),
     ("GradeIn", "name"): (None, limits.NAME_LENGTH),
+    ("JoinIn", "name"): (1, limits.NAME_LENGTH),
 }
 """Every free text field of a request body: (minLength, maxLength)."""
 
@@ -125,7 +126,12 @@ def test_every_bounded_parameter_has_the_servers_bounds(openapi: dict[str, Any])
         for branch in _branches(parameter["schema"])
         if branch.get("type") == "integer"
     }
-    assert found == {("design_id", 1, limits.MAX_RECORD_ID), ("attempt", 0, limits.MAX_SEED)}
+    assert found == {
+        ("design_id", 1, limits.MAX_RECORD_ID),
+        ("attempt", 0, limits.MAX_SEED),
+        ("limit", 1, limits.MAX_PAGE_SIZE),
+        ("offset", 0, limits.MAX_RECORD_ID),
+    }
 
 
 def _beyond(bound: Bound, side: str) -> float:

@@ -239,16 +239,8 @@ class SolveOut(BaseModel):
     rollout: RolloutOut
 
 
-class TrainIn(WorldIn):
-    """A training run (chapter 8.8 and the mini project).
-
-    More than LONG_EPISODES_MAX_RUN episodes need a time limit of at most FULL_RUN_MAX_STEPS
-    moves (``rewardlab.limits``). A decaying ε (``linear``, ``exponential``) needs
-    ``epsilon_min`` at most ``epsilon``: a rule between two numbers, which JSON Schema cannot
-    state.
-    """
-
-    model_config = ConfigDict(json_schema_extra={"allOf": [_LINE_RULES, _BUDGET]})
+class LearnerIn(_Strict):
+    """A learner and its settings, as every training request names them."""
 
     algo: Algorithm = "q_learning"
     episodes: Annotated[int, FIELDS["episodes"].field(), _AS_WHOLE] = 500
@@ -259,6 +251,19 @@ class TrainIn(WorldIn):
     schedule: Schedule = "constant"
     epsilon_min: Annotated[float, FIELDS["epsilon_min"].field()] = 0.01
     temperature: Annotated[float, FIELDS["temperature"].field()] = 1.0
+
+
+class TrainIn(WorldIn, LearnerIn):
+    """A training run (chapter 8.8 and the mini project).
+
+    More than LONG_EPISODES_MAX_RUN episodes need a time limit of at most FULL_RUN_MAX_STEPS
+    moves (``rewardlab.limits``). A decaying ε (``linear``, ``exponential``) needs
+    ``epsilon_min`` at most ``epsilon``: a rule between two numbers, which JSON Schema cannot
+    state.
+    """
+
+    model_config = ConfigDict(json_schema_extra={"allOf": [_LINE_RULES, _BUDGET]})
+
     trace: Annotated[int, FIELDS["trace"].field(), _AS_WHOLE] = DEFAULT_TRACE
 
 
@@ -295,18 +300,8 @@ class TrainSeedsOut(BaseModel):
     seconds: float
 
 
-class SubmitIn(_Strict):
+class SubmitIn(LearnerIn):
     """The mini project's run on the class map: the learner and its settings."""
-
-    algo: Algorithm = "q_learning"
-    episodes: Annotated[int, FIELDS["episodes"].field(), _AS_WHOLE] = 500
-    seed: Annotated[int, FIELDS["seed"].field(), _AS_WHOLE] = 0
-    alpha: Annotated[float, FIELDS["alpha"].field()] = 0.1
-    gamma: Gamma = 0.9
-    epsilon: Annotated[float, FIELDS["epsilon"].field()] = 0.1
-    schedule: Schedule = "constant"
-    epsilon_min: Annotated[float, FIELDS["epsilon_min"].field()] = 0.01
-    temperature: Annotated[float, FIELDS["temperature"].field()] = 1.0
 
 
 class StudentOut(BaseModel):
