@@ -82,7 +82,9 @@ def browser_type_launch_args(browser_type_launch_args: dict[str, Any]) -> dict[s
 @pytest.fixture(scope="session")
 def base_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     url = f"sqlite:///{tmp_path_factory.mktemp('live') / 'lab.sqlite3'}"
-    with live_server(url) as address:
+    # One server serves every browser test from one address: its rate limit (a learner's
+    # burst of runs, tested in test_pool.py) would otherwise count the whole session's runs.
+    with live_server(url, train_burst=10_000) as address:
         yield address
 
 

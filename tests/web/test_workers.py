@@ -21,7 +21,8 @@ from rewardlab.store import Store
 
 TOKEN = "token-for-the-worker-tests"
 POSTGRES_URL = os.environ.get("REWARDLAB_TEST_POSTGRES_URL")
-ANSWERS = {"q1": 0, "q2": 1}
+ANSWERS = {"q1": "true", "q2": "agent"}
+"""Two answers, by option id."""
 
 
 def _free_port() -> int:

@@ -213,7 +213,7 @@ class TrainingPool:
             raise RefusedError(
                 429,
                 "You have started a lot of training runs in a short time; "
-                f"wait {seconds} seconds, then train again.",
+                f"wait {seconds} second{'' if seconds == 1 else 's'}, then train again.",
                 seconds,
             )
         job = Job(deadline=time.monotonic() + self.deadline)
