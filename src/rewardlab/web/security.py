@@ -20,6 +20,8 @@ from typing import Any
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from rewardlab.web.bodysize import replay_once
+
 CSP = "; ".join(
     (
         "default-src 'self'",
@@ -213,16 +215,7 @@ class JsonBodies:
             text = f"the JSON body names the key {key[:40]!r} twice; send each field once"
             await _send_error(send, *_error(400, key[:40], text, "duplicate_key"))
             return
-        delivered = False
-
-        async def replay() -> Message:
-            nonlocal delivered
-            if delivered:
-                return await receive()
-            delivered = True
-            return message
-
-        await self.app(scope, replay, send)
+        await self.app(scope, replay_once(message, receive), send)
 
 
 def install(app: Any, allowed_hosts: Iterable[str]) -> None:

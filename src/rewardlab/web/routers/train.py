@@ -39,8 +39,7 @@ async def train(spec: TrainIn, request: Request, pool: PoolDep) -> dict[str, Any
 
 def run_training(spec: TrainIn, job: Job | None = None) -> dict[str, Any]:
     """Build the world, train (stopping early if ``job`` says so) and package the run."""
-    world = worlds.world_from(spec)
-    _check_budget(spec.episodes, world.max_steps)
+    world = _budgeted_world(spec)
     payload: dict[str, Any] = jsonable(_run(world, spec, spec.seed, spec.trace, job).to_dict())
     return payload
 
@@ -52,8 +51,7 @@ async def train_trace(spec: TraceIn, request: Request, pool: PoolDep) -> dict[st
 
 
 def _trace(spec: TraceIn, job: Job) -> dict[str, Any]:
-    world = worlds.world_from(spec)
-    _check_budget(spec.episodes, world.max_steps)
+    world = _budgeted_world(spec)
     if spec.trace_from >= spec.episodes:
         raise ConfigError(
             f"trace_from must be an episode of the run, 0 to {spec.episodes - 1}; "
@@ -78,8 +76,7 @@ async def train_seeds(spec: TrainSeedsIn, request: Request, pool: PoolDep) -> di
 
 
 def _seeds(spec: TrainSeedsIn, job: Job) -> dict[str, Any]:
-    world = worlds.world_from(spec)
-    _check_budget(spec.episodes, world.max_steps)
+    world = _budgeted_world(spec)
     _check_seed_budget(spec.seeds, spec.episodes, world.max_steps)
     runs = []
     seconds = 0.0
@@ -99,6 +96,13 @@ def _seeds(spec: TrainSeedsIn, job: Job) -> dict[str, Any]:
         {"algo": spec.algo, "episodes": spec.episodes, "runs": runs, "seconds": seconds}
     )
     return payload
+
+
+def _budgeted_world(spec: TrainIn) -> Any:
+    """The world a training request asks for, once its run is within one request's budget."""
+    world = worlds.world_from(spec)
+    _check_budget(spec.episodes, world.max_steps)
+    return world
 
 
 def _check_budget(episodes: int, max_steps: int) -> None:
