@@ -1,0 +1,1 @@
+"""rewardlab inside Jupyter: live widgets (the ``notebook`` extra)."""
