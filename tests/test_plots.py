@@ -54,13 +54,6 @@ def _bars(ax: Axes) -> list[Rectangle]:
     return bars
 
 
-def test_moving_average_is_trailing_and_full_length() -> None:
-    assert plots.moving_average([1, 2, 3, 4], 2).tolist() == [1.0, 1.5, 2.5, 3.5]
-    assert plots.moving_average([[0, 2], [4, 4]], 5).tolist() == [[0.0, 1.0], [4.0, 4.0]]
-    with pytest.raises(ConfigError, match="window"):
-        plots.moving_average([1.0], 0)
-
-
 def test_learning_curve_of_a_training_run(tmp_path: Path) -> None:
     result = rl.train("chapter", episodes=200, seed=0)
     fig = plots.learning_curve(result, window=10)

@@ -24,6 +24,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 from numpy.typing import ArrayLike, NDArray
 
+from rewardlab.agents.curves import moving_average
 from rewardlab.envs.layout import DANGER, EMPTY, GOAL, SMALL_GOAL, WALL
 from rewardlab.envs.maps import World
 from rewardlab.errors import ConfigError
@@ -42,21 +43,6 @@ def _returns_of(result_or_returns: Any) -> NDArray[np.float64]:
             field="returns",
         )
     return values
-
-
-def moving_average(values: ArrayLike, window: int) -> NDArray[np.float64]:
-    """Trailing mean over the last ``window`` values (fewer at the very start).
-
-    Unlike ``np.convolve(..., "valid")`` the result is as long as the input, so it lines up
-    with the episode numbers and the first episodes are not silently dropped.
-    """
-    if window < 1:
-        raise ConfigError(f"window must be a whole number ≥ 1, got {window!r}", field="window")
-    data = np.asarray(values, dtype=np.float64)
-    sums = np.cumsum(np.insert(data, 0, 0.0, axis=-1), axis=-1)
-    ends = np.arange(1, data.shape[-1] + 1)
-    starts = np.maximum(0, ends - window)
-    return np.asarray((sums[..., ends] - sums[..., starts]) / (ends - starts))
 
 
 def learning_curve(

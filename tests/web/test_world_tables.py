@@ -5,13 +5,14 @@ from __future__ import annotations
 import pytest
 
 from rewardlab.envs.maps import load_map
+from rewardlab.envs.tables import tables as world_tables
 from rewardlab.errors import ConfigError
 from rewardlab.web import worlds
 from rewardlab.web.schemas import WorldIn
 
 
 def test_a_grid_maps_tables_carry_its_rows_rules_and_arrows() -> None:
-    tables = worlds.tables(load_map("slippery"))
+    tables = world_tables(load_map("slippery"))
     assert tables["rows"] == ["S...", ".X.X", "...X", "X..G"]
     assert (tables["danger"], tables["slip"]) == ("end", 2 / 3)
     assert tables["arrows"] == ["↑", "→", "↓", "←"]
@@ -19,7 +20,7 @@ def test_a_grid_maps_tables_carry_its_rows_rules_and_arrows() -> None:
 
 
 def test_the_line_maps_tables_have_one_row_no_rules_and_two_arrows() -> None:
-    tables = worlds.tables(load_map("line-danger"))
+    tables = world_tables(load_map("line-danger"))
     assert (tables["rows"], tables["n_rows"], tables["n_cols"]) == (["S.X.G"], 1, 5)
     assert (tables["danger"], tables["slip"]) == (None, 0.0)
     assert tables["arrows"] == ["←", "→"]

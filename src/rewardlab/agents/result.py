@@ -11,12 +11,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rewardlab.agents.config import TDConfig
+from rewardlab.agents.curves import moving_average, window_for
 from rewardlab.checks import whole
+from rewardlab.envs.display import model_picture
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.errors import ConvergenceError
 from rewardlab.limits import step_cap
 from rewardlab.planning.greedy import greedy_policy, optimal_action_mask
 from rewardlab.planning.paths import Rollout, greedy_rollout
+from rewardlab.svg import curve_svg, figure
 
 
 @dataclass(frozen=True)
@@ -67,6 +70,64 @@ class TrainResult:
     trace can be replayed from there; not part of :meth:`to_dict` or a run file."""
     world: Any = None
     """The rewardlab world trained on, when there was one (so a saved run can rebuild it)."""
+
+    def __repr__(self) -> str:
+        where = f" on {self.env_name!r}" if self.env_name else ""
+        verdict = "" if self.optimal is None else ", optimal" if self.optimal else ", not optimal"
+        return (
+            f"<TrainResult {self.algo}{where}: {len(self.returns)} episodes, seed {self.seed}, "
+            f"late success {self.late_success():.0%}{verdict}>"
+        )
+
+    def late_success(self) -> float:
+        """Share of the last tenth of the training episodes that reached the goal."""
+        late = self.successes[-max(1, len(self.successes) // 10) :]
+        return float(late.mean()) if late.size else 0.0
+
+    def verdicts(self) -> list[str]:
+        """What the run came to, in sentences: its greedy walk, optimality, late success."""
+        lines = []
+        if self.path is not None:
+            lines.append(f"The greedy walk {self.path.verdict()}.")
+        if self.optimal is not None:
+            lines.append(
+                "Its policy is optimal: as good as value iteration's."
+                if self.optimal
+                else "Its policy is not optimal yet: value iteration's does better."
+            )
+        late = max(1, len(self.successes) // 10)
+        lines.append(
+            f"{self.late_success():.0%} of the last {late} training episodes reached the goal."
+        )
+        return lines
+
+    def _repr_html_(self) -> str:
+        """The learned values, best moves and greedy walk, the learning curve and verdicts."""
+        pictures = []
+        if self.mdp is not None:
+            grid = model_picture(
+                self.mdp,
+                values=self.values().tolist(),
+                ties=self.best_actions(),
+                path=self.path.states if self.path is not None else None,
+                label="learned values, best moves and the greedy walk",
+            )
+            if grid is not None:
+                pictures.append(grid)
+        window = window_for(len(self.returns))
+        pictures.append(
+            curve_svg(
+                self.returns.tolist(),
+                moving_average(self.returns, window).tolist(),
+                label=f"return per episode and its {window}-episode moving average",
+            )
+        )
+        where = f" on {self.env_name}" if self.env_name else ""
+        return figure(
+            *pictures,
+            caption=f"{self.algo}{where}: {len(self.returns)} episodes, seed {self.seed}",
+            notes=self.verdicts(),
+        )
 
     @property
     def steps(self) -> int:

@@ -14,7 +14,6 @@ import os
 import select
 import sys
 from collections.abc import Iterator
-from dataclasses import dataclass, field
 from typing import Annotated, Any
 
 import typer
@@ -71,79 +70,37 @@ def parse_keys(buffer: str) -> tuple[list[str], str]:
     return keys, ""
 
 
-@dataclass
-class Episode:
-    """What the player has done since the last reset."""
-
-    states: list[int]
-    moves: list[str] = field(default_factory=list)
-    rewards: list[float] = field(default_factory=list)
-    over: bool = False
-    reached_goal: bool = False
-
-    @property
-    def total(self) -> float:
-        return float(sum(self.rewards))
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "path": self.states,
-            "moves": self.moves,
-            "rewards": self.rewards,
-            "total_reward": self.total,
-            "steps": len(self.moves),
-            "reached_goal": self.reached_goal,
-        }
-
-
 class PlaySession:
-    """The game state between key presses: one world, the current episode, a message."""
+    """The game between key presses (:class:`~rewardlab.envs.drive.Drive`), drawn with rich."""
 
     def __init__(self, world: Any, *, seed: int) -> None:
-        from rewardlab.envs.gym_adapter import TabularEnv
+        from rewardlab.envs.drive import Drive
 
         self.world = world
-        self.env = TabularEnv(world)
-        self.action_names = self.env.mdp.action_names
-        state, _ = self.env.reset(seed=seed)
-        self.episode = Episode([state])
-        self.finished: list[Episode] = []
-        self.message = "Start moving the robot."
+        self.drive = Drive(
+            world,
+            seed=seed,
+            again="Press r to play again.",
+            over="The episode is over: press r to play again, q to quit.",
+        )
+
+    @property
+    def episode(self) -> Any:
+        return self.drive.episode
+
+    @property
+    def message(self) -> str:
+        return self.drive.message
 
     def press(self, key: str) -> None:
         """Apply one key name (``up``/``right``/``down``/``left``/``reset``)."""
         if key == "reset":
-            self.finished.append(self.episode)
-            state, _ = self.env.reset()
-            self.episode = Episode([state])
-            self.message = "New episode: the robot is back at the start."
-            return
-        if self.episode.over:
-            self.message = "The episode is over: press r to play again, q to quit."
-            return
-        if key not in self.action_names:
-            self.message = f"This world only moves {' and '.join(self.action_names)}."
-            return
-        _, reward, terminated, truncated, info = self.env.step(self.action_names.index(key))
-        self.episode.states.append(self.env.state)
-        self.episode.moves.append(key)
-        self.episode.rewards.append(reward)
-        self.message = f"{key} → {info['message']}"
-        if terminated or truncated:
-            self.episode.over = True
-            self.episode.reached_goal = info["event"] == "goal"
-            ending = (
-                "Goal reached!"
-                if self.episode.reached_goal
-                else ("Time is up." if truncated else "The episode has ended.")
-            )
-            self.message += (
-                f"  {ending} Total reward {self.episode.total:+g}. Press r to play again."
-            )
+            self.drive.reset()
+        else:
+            self.drive.move(key)
 
-    @property
-    def current_reward(self) -> float:
-        return self.episode.rewards[-1] if self.episode.rewards else 0.0
+    def to_dict(self) -> dict[str, Any]:
+        return self.drive.to_dict()
 
     def screen(self) -> Any:
         """The whole picture as one rich renderable."""
@@ -155,11 +112,11 @@ class PlaySession:
 
         episode = self.episode
         status = Text()
-        status.append(f"Current Reward: {self.current_reward:g}    ")
+        status.append(f"Current Reward: {self.drive.current_reward:g}    ")
         status.append(f"Total Reward: {episode.total:g}    ")
         status.append(f"Steps: {len(episode.moves)}")
         parts: list[Any] = [
-            Text(self.world.render(self.env.state).rstrip("\n")),
+            Text(self.world.render(self.drive.state).rstrip("\n")),
             Text(LEGEND, style="dim"),
             status,
             Text(f"Message: {self.message}"),
@@ -179,7 +136,7 @@ class PlaySession:
             table.add_row("", "no moves yet", "", "")
             return table
         # One scale for the whole world, so a -1 bar stays short next to the goal's +10.
-        scale = float(abs(self.env.mdp.reward).max()) or 1.0
+        scale = float(abs(self.drive.env.mdp.reward).max()) or 1.0
         first = max(0, len(episode.rewards) - BARS_SHOWN)
         for number in range(first, len(episode.rewards)):
             reward = episode.rewards[number]
@@ -192,10 +149,6 @@ class PlaySession:
                 f"[{colour}]{'█' * width}[/]",
             )
         return table
-
-    def to_dict(self) -> dict[str, Any]:
-        episodes = [*self.finished, self.episode]
-        return {"map": self.world.name, "episodes": [e.to_dict() for e in episodes if e.moves]}
 
 
 @contextlib.contextmanager

@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from rewardlab.checks import unit_interval, whole
 from rewardlab.envs.actions import Action
+from rewardlab.envs.display import world_html, world_repr
 from rewardlab.envs.layout import DANGER, GOAL, SMALL_GOAL, WALL, Layout, parse_layout
 from rewardlab.envs.mdp import Event, TabularMDP
 from rewardlab.envs.render import draw_grid
@@ -139,6 +140,13 @@ class GridWorld:
         """The (row, column) change each action asks for, in action order."""
         return tuple(action.delta for action in Action)
 
+    def __repr__(self) -> str:
+        return world_repr(self)
+
+    def _repr_html_(self) -> str:
+        """The map as a picture, with its rules, when it is a notebook cell's value."""
+        return world_html(self)
+
     def rows(self) -> tuple[str, ...]:
         """The map's cell characters (``S G g X # .``), one string per row."""
         return self.layout.rows
@@ -246,6 +254,8 @@ class GridWorld:
             shape=self.shape,
             action_names=tuple(a.name.lower() for a in Action),
             max_steps=self.max_steps,
+            rows=self.rows(),
+            deltas=self.deltas,
             name=self.name,
         )
 

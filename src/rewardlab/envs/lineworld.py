@@ -18,6 +18,7 @@ import numpy as np
 
 from rewardlab.checks import whole
 from rewardlab.envs.actions import LineAction
+from rewardlab.envs.display import world_html, world_repr
 from rewardlab.envs.layout import DANGER, EMPTY, GOAL, START
 from rewardlab.envs.mdp import Event, TabularMDP
 from rewardlab.envs.render import draw_line
@@ -124,6 +125,13 @@ class LineWorld:
         """The (row, column) change each action asks for, on a map of one row."""
         return tuple(action.delta for action in LineAction)
 
+    def __repr__(self) -> str:
+        return world_repr(self)
+
+    def _repr_html_(self) -> str:
+        """The map as a picture, with its rules, when it is a notebook cell's value."""
+        return world_html(self)
+
     def rows(self) -> tuple[str, ...]:
         """The line as one row of map characters, e.g. ``('S.X.G',)``."""
         return (self._cells,)
@@ -198,5 +206,7 @@ class LineWorld:
             shape=self.shape,
             action_names=tuple(action.name.lower() for action in LineAction),
             max_steps=self.max_steps,
+            rows=self.rows(),
+            deltas=self.deltas,
             name=self.name,
         )

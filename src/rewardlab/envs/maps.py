@@ -86,6 +86,9 @@ class World(Protocol):
     def render(self, state: int | None = None) -> str:
         """Emoji text with the robot at ``state`` (the start by default)."""
 
+    def _repr_html_(self) -> str:
+        """The map as an SVG picture with its rules (a notebook cell's value draws this)."""
+
     def rules(self) -> dict[str, Any]:
         """The rules this world has and their values, as JSON (``{}`` for the line)."""
 

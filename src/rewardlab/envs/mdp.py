@@ -51,10 +51,14 @@ SLIP_PREFIX = "slipped and "
 """Put before an event's message when the move went sideways."""
 
 
-def describe(event: Event, reward: float, slipped: bool = False) -> str:
-    """A learner-facing sentence for one step, e.g. ``'hit the wall: -5'``."""
-    text = (SLIP_PREFIX if slipped else "") + event.message
-    return f"{text}: {reward:+g}"
+def describe(event: Event, reward: float, slipped: bool = False, went: str | None = None) -> str:
+    """A learner-facing sentence for one step, e.g. ``'hit the wall: -5'``.
+
+    A move names the direction ``went``, where the robot really went, when it is given:
+    ``'slipped and moved left: -1'`` (the page's ``describe`` in world.js says the same).
+    """
+    what = f"{event.message} {went}" if event is Event.MOVE and went else event.message
+    return f"{SLIP_PREFIX if slipped else ''}{what}: {reward:+g}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,6 +82,11 @@ class TabularMDP:
     shape: tuple[int, int] | None = None
     """``(n_rows, n_cols)`` when the states are grid cells."""
     action_names: tuple[str, ...] = ()
+    rows: tuple[str, ...] = ()
+    """The map's cell characters (``S G g X # .``), one string per row, when the states are
+    the cells of a rewardlab map: what a picture of the model draws."""
+    deltas: tuple[tuple[int, int], ...] = ()
+    """The (row, column) change each action asks for, when the states are grid cells."""
     max_steps: int | None = None
     """Steps after which an episode is truncated (never terminated)."""
     name: str = "mdp"

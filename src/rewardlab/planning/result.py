@@ -8,9 +8,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from rewardlab.envs.display import model_picture, ties_of
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.planning.greedy import TIE_TOLERANCE, optimal_action_mask
 from rewardlab.planning.paths import greedy_rollout
+from rewardlab.svg import figure
 
 
 @dataclass(frozen=True, eq=False)
@@ -27,6 +29,32 @@ class PlanResult:
     iterations: int
     algorithm: str
     mdp: TabularMDP
+
+    def __repr__(self) -> str:
+        start = self.mdp.start_state
+        return (
+            f"<PlanResult {self.algorithm} on {self.mdp.name!r}, gamma={self.gamma:g}, "
+            f"{self.iterations} sweeps: V(start)={self.v[start]:+.4g}>"
+        )
+
+    def _repr_html_(self) -> str:
+        """The exact values, every optimal move and the optimal walk, drawn on the grid."""
+        walk = greedy_rollout(self.mdp, self.q, exact=True)
+        picture = model_picture(
+            self.mdp,
+            values=self.v.tolist(),
+            ties=ties_of(self.mdp, self.optimal_actions()),
+            path=walk.states,
+            label=f"exact values and optimal moves on {self.mdp.name}",
+        )
+        return figure(
+            *([picture] if picture else []),
+            caption=f"{self.algorithm} on {self.mdp.name}, γ = {self.gamma:g}",
+            notes=[
+                f"Exact values after {self.iterations} sweeps; an arrow for every optimal move.",
+                f"The optimal walk {walk.verdict()}.",
+            ],
+        )
 
     def optimal_actions(self, tolerance: float = TIE_TOLERANCE) -> NDArray[np.bool_]:
         """Which actions are optimal in each state, shape ``(n_states, n_actions)``."""

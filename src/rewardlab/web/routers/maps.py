@@ -9,6 +9,7 @@ from fastapi import APIRouter, HTTPException, Request
 from starlette.convertors import StringConvertor, register_url_convertor
 
 from rewardlab.envs.maps import map_names
+from rewardlab.envs.tables import tables
 from rewardlab.errors import ConvergenceError
 from rewardlab.planning import value_iteration
 from rewardlab.web import worlds
@@ -42,7 +43,7 @@ def list_maps() -> dict[str, Any]:
 @router.post("/maps/compile", response_model=MapOut, responses=refusals(400, 422))
 def compile_map(spec: CompileIn) -> dict[str, Any]:
     """Check designed map text and turn it into the same tables as a built-in map."""
-    return worlds.tables(worlds.compiled(spec))
+    return tables(worlds.compiled(spec))
 
 
 @router.get("/maps/{name:map_name}", response_model=MapOut, responses=refusals(404))
@@ -58,7 +59,7 @@ def get_map(name: str) -> dict[str, Any]:
 @cache
 def _builtin_tables(name: str) -> dict[str, Any]:
     # A built-in map never changes: a class opening the chapter map builds its tables once.
-    return worlds.tables(worlds.builtin(name))
+    return tables(worlds.builtin(name))
 
 
 @router.post("/solve", response_model=SolveOut, responses=refusals(400, 422, 429, 503))

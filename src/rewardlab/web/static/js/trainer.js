@@ -12,6 +12,7 @@ import { events, manualBest } from "./state.js";
 import { World } from "./world.js";
 import { fixed, percent, reward as formatReward, signedValue, typeset, value as formatValue } from "./format.js";
 import { Stepper } from "./stepper.js";
+import { drawQTable } from "./qtable.js";
 
 const NUMBER_FIELDS = ["alpha", "gamma", "epsilon", "epsilon_min", "temperature", "episodes", "seed"];
 const DESIGN = "design";
@@ -453,51 +454,7 @@ export class Trainer {
   }
 
   drawQTable() {
-    const { q, best_actions: ties } = this.result;
-    const names = this.world.action_names;
-    const arrows = this.world.arrows ?? names;
-    const table = document.createElement("table");
-    table.className = "qtable";
-    table.createCaption().textContent = `Q-table: ${q.length} states × ${names.length} actions (★ best; several ★ in a row are a tie)`;
-    const head = table.createTHead().insertRow();
-    const cellHead = document.createElement("th");
-    cellHead.scope = "col";
-    cellHead.textContent = "Cell";
-    head.append(cellHead);
-    names.forEach((name, action) => {
-      const th = document.createElement("th");
-      th.scope = "col";
-      const glyph = document.createElement("span");
-      glyph.setAttribute("aria-hidden", "true");
-      glyph.textContent = `${arrows[action]} `;
-      const word = document.createElement("span");
-      word.className = "qword";
-      word.textContent = name;
-      th.append(glyph, word);
-      head.append(th);
-    });
-    const body = table.createTBody();
-    q.forEach((values, state) => {
-      if (this.world.blocked[state]) return;
-      const row = body.insertRow();
-      row.dataset.state = state;
-      row.tabIndex = -1;
-      const th = document.createElement("th");
-      th.scope = "row";
-      const { row: r, col: c } = this.world.position(state);
-      const kind = this.world.cell(state);
-      const mark = { S: " 🚪", G: " 🏁", g: " ⭐", X: " ⚠️" }[kind] ?? "";
-      th.textContent = `r${r + 1} c${c + 1}${mark}`;
-      th.title = `state ${state}: row ${r + 1}, column ${c + 1}${this.world.terminal[state] ? " (ends the episode)" : ""}`;
-      row.append(th);
-      values.forEach((number, action) => {
-        const cell = row.insertCell();
-        const best = ties[state].includes(action);
-        cell.textContent = `${formatValue(number)}${best ? "★" : ""}`;
-        if (best) cell.className = "best";
-      });
-    });
-    this.root.querySelector("#train-qtable").replaceChildren(table);
+    drawQTable(this.root.querySelector("#train-qtable"), this.world, this.result);
   }
 
   /** Ring state `state` on the grid and in the Q-table (null: neither). */

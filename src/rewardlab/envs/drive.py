@@ -1,0 +1,119 @@
+"""Driving the robot by hand (the chapter's simulator, 8.9): the score between key presses.
+
+The terminal's ``rewardlab play`` and the notebook's ``Simulator`` widget both keep their
+game here. Each move goes through the world's Gymnasium adapter, so the rewards and the
+messages ("hit the wall: -5") are the world's own; what an interface adds is only how it
+says to start again (a key, a button).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from rewardlab.envs.gym_adapter import TabularEnv
+from rewardlab.envs.maps import World
+from rewardlab.envs.mdp import Event, describe
+
+
+@dataclass
+class Episode:
+    """What the player has done since the last reset."""
+
+    states: list[int]
+    moves: list[str] = field(default_factory=list)
+    rewards: list[float] = field(default_factory=list)
+    events: list[str] = field(default_factory=list)
+    messages: list[str] = field(default_factory=list)
+    over: bool = False
+    reached_goal: bool = False
+
+    @property
+    def total(self) -> float:
+        return float(sum(self.rewards))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "path": self.states,
+            "moves": self.moves,
+            "rewards": self.rewards,
+            "total_reward": self.total,
+            "steps": len(self.moves),
+            "reached_goal": self.reached_goal,
+        }
+
+
+class Drive:
+    """One world, the current episode and the last message.
+
+    ``again`` is how the interface says to start a new episode ("Press r to play again.");
+    ``over`` what it says when a move is asked for after the episode ended.
+    """
+
+    def __init__(self, world: World, *, seed: int, again: str, over: str) -> None:
+        self.world = world
+        self.env = TabularEnv(world)
+        self.action_names = self.env.mdp.action_names
+        self.again, self.over = again, over
+        state, _ = self.env.reset(seed=seed)
+        self.episode = Episode([state])
+        self.finished: list[Episode] = []
+        self.message = "Start moving the robot."
+
+    @property
+    def state(self) -> int:
+        return int(self.env.state)
+
+    @property
+    def current_reward(self) -> float:
+        return self.episode.rewards[-1] if self.episode.rewards else 0.0
+
+    def reset(self) -> None:
+        """Put the robot back at the start for a new episode (the old one is kept)."""
+        self.finished.append(self.episode)
+        state, _ = self.env.reset()
+        self.episode = Episode([state])
+        self.message = "New episode: the robot is back at the start."
+
+    def move(self, name: str) -> bool:
+        """Try the move ``name`` (``up``, ``right``, …); whether the robot moved."""
+        if self.episode.over:
+            self.message = self.over
+            return False
+        if name not in self.action_names:
+            self.message = f"This world only moves {' and '.join(self.action_names)}."
+            return False
+        before = self.env.state
+        _, reward, terminated, truncated, info = self.env.step(self.action_names.index(name))
+        # On a slip the robot went elsewhere than asked: name the way it really went.
+        went = self._direction(before, self.env.state) if info["slipped"] else None
+        said = describe(Event[info["event"].upper()], reward, info["slipped"], went)
+        self.episode.states.append(self.state)
+        self.episode.moves.append(name)
+        self.episode.rewards.append(reward)
+        self.episode.events.append(info["event"])
+        self.message = f"{name} → {said}"
+        if terminated or truncated:
+            self.episode.over = True
+            self.episode.reached_goal = info["event"] == "goal"
+            ending = (
+                "Goal reached!"
+                if self.episode.reached_goal
+                else ("Time is up." if truncated else "The episode has ended.")
+            )
+            self.message += f"  {ending} Total reward {self.episode.total:+g}. {self.again}"
+        self.episode.messages.append(self.message)
+        return True
+
+    def _direction(self, before: int, after: int) -> str | None:
+        """The move that leads from one cell to a neighbouring one, if any does."""
+        n_cols = self.world.shape[1]
+        step = (after // n_cols - before // n_cols, after % n_cols - before % n_cols)
+        for name, delta in zip(self.action_names, self.world.deltas, strict=True):
+            if delta == step:
+                return name
+        return None
+
+    def to_dict(self) -> dict[str, Any]:
+        episodes = [*self.finished, self.episode]
+        return {"map": self.world.name, "episodes": [e.to_dict() for e in episodes if e.moves]}
