@@ -5,7 +5,7 @@ from __future__ import annotations
 import itertools
 import time
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,6 +25,18 @@ BACKENDS = ("auto", "python", "numba")
 NUMBA_THRESHOLD_STEPS = 2_000_000
 """Above this many possible steps (episodes × step cap) ``auto`` picks numba: its ~0.5 s
 start-up is then cheaper than CPython's ~1 µs a step."""
+
+
+class Snapshot(NamedTuple):
+    """A run as it stands after ``done`` of its ``total`` episodes (``train(watch=…)``)."""
+
+    done: int
+    total: int
+    q: NDArray[np.float64]
+    """The Q-table now (a copy: the run goes on without changing it)."""
+    returns: NDArray[np.float64]
+    """The return of each episode so far."""
+    successes: NDArray[np.bool_]
 
 
 def training_rng(seed: int) -> np.random.Generator:
@@ -72,6 +84,7 @@ def run_td(
     trace: int = 0,
     trace_from: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    watch: Callable[[Snapshot], None] | None = None,
 ) -> TrainResult:
     """Train one of the TD learners of the learner table on ``mdp`` with the kernel.
 
@@ -85,6 +98,7 @@ def run_td(
     from numba's cache) before the clock starts. With ``progress``, the episodes run in
     about a hundred chunks and ``progress(done, total)`` is called after each; the
     kernel hands back its place in the random stream, so the result is the same bytes.
+    ``watch`` is called at the same points with a :class:`Snapshot` of the run so far.
     """
     assert learner.kernel is not None, f"{learner.name} has no TD kernel"
     engine = pick_backend(backend, mdp, config)
@@ -117,7 +131,8 @@ def run_td(
         td_kernel = numba_td_kernel()
     episodes = config.episodes
     # Without anyone watching, one call runs everything; else about a hundred chunks.
-    size = episodes if progress is None else max(1, -(-episodes // PROGRESS_CHUNKS))
+    watched = progress is not None or watch is not None
+    size = max(1, -(-episodes // PROGRESS_CHUNKS)) if watched else episodes
     recorded, at = 0, kernel.RNG_BLOCK
     n_states, n_actions = mdp.n_states, mdp.n_actions
 
@@ -133,6 +148,7 @@ def run_td(
     edges = [*sorted({*range(0, episodes, size), trace_from} - {episodes}), episodes]
     trace_q = estimate() if trace_from == 0 else None
     started = time.perf_counter()
+    watching = 0.0  # seconds spent in the callbacks, which are not training time
     for first, last in itertools.pairwise(edges):
         if first == trace_from:
             trace_q = estimate()
@@ -141,9 +157,22 @@ def run_td(
         done, at = td_kernel(world, settings, run, rng, at, first, last, already)
         if first >= trace_from:
             recorded = done
-        if progress is not None and (last % size == 0 or last == episodes):
-            progress(last, episodes)
-    seconds = time.perf_counter() - started
+        if last % size == 0 or last == episodes:
+            called = time.perf_counter()
+            if progress is not None:
+                progress(last, episodes)
+            if watch is not None:
+                watch(
+                    Snapshot(
+                        last,
+                        episodes,
+                        estimate(),
+                        np.asarray(run.returns[:last], dtype=np.float64),
+                        np.asarray(run.successes[:last], dtype=np.bool_),
+                    )
+                )
+            watching += time.perf_counter() - called
+    seconds = time.perf_counter() - started - watching
     q = estimate()
     return TrainResult(
         algo=learner.name,

@@ -6,12 +6,16 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rewardlab.agents.config import TDConfig
 from rewardlab.agents.learners import learner
 from rewardlab.agents.result import TrainResult
 from rewardlab.envs.convert import as_mdp, has_model
+from rewardlab.errors import ConfigError
+
+if TYPE_CHECKING:
+    from rewardlab.agents.runner import Snapshot
 
 
 def train(
@@ -33,6 +37,7 @@ def train(
     trace: int = 0,
     trace_from: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    watch: Callable[[Snapshot], None] | None = None,
 ) -> TrainResult:
     """Train a tabular learner and return its Q-table, curves and verdicts.
 
@@ -52,6 +57,10 @@ def train(
             the result's ``trace_q`` is the Q-table just before them. TD learners only.
         progress: called as ``progress(episodes_done, episodes)`` during training (for
             progress bars); the result is the same with or without it.
+        watch: called about a hundred times during training with a
+            :class:`~rewardlab.agents.runner.Snapshot` (episodes done, Q-table, returns so
+            far), to draw the learning as it happens; TD learners on a known model only.
+            The result is the same with or without it.
 
     Returns:
         A :class:`TrainResult`.
@@ -79,6 +88,16 @@ def train(
         env = load_map(env)
     if callable(getattr(env, "mdp", None)):
         world = env
+    if watch is not None and (chosen.kernel is None or (not has_model(env) and world is None)):
+        why = (
+            f"{chosen.name} is not a TD learner"
+            if chosen.kernel is None
+            else "this env has no model (it trains through env.step)"
+        )
+        raise ConfigError(
+            f"watch follows the TD kernel's Q-table, but {why}; train without watch",
+            field="watch",
+        )
     if not has_model(env) and world is None:
         from rewardlab.agents.gym_loop import train_by_stepping
 
@@ -100,6 +119,7 @@ def train(
             trace=trace,
             trace_from=trace_from,
             progress=progress,
+            watch=watch,
         )
     if world is None and hasattr(getattr(env, "unwrapped", None), "world"):
         world = env.unwrapped.world

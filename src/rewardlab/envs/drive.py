@@ -86,13 +86,13 @@ class Drive:
         before = self.env.state
         _, reward, terminated, truncated, info = self.env.step(self.action_names.index(name))
         # On a slip the robot went elsewhere than asked: name the way it really went.
-        went = self._direction(before, self.env.state) if info["slipped"] else None
-        said = describe(Event[info["event"].upper()], reward, info["slipped"], went)
+        went = self._direction(before, self.env.state) if info["slipped"] else name
         self.episode.states.append(self.state)
         self.episode.moves.append(name)
         self.episode.rewards.append(reward)
         self.episode.events.append(info["event"])
-        self.message = f"{name} → {said}"
+        # The page says the same words: "moved right: -1", "hit the wall: -5".
+        self.message = describe(Event[info["event"].upper()], reward, info["slipped"], went)
         if terminated or truncated:
             self.episode.over = True
             self.episode.reached_goal = info["event"] == "goal"

@@ -1,0 +1,112 @@
+// The Simulator widget's front end: the page's grid view and reward graph, driven from the
+// kernel. Each button or arrow key sends its move to Python, which steps the world (so
+// `sim.history` and `sim.total_reward` are the truth) and sends the new state back.
+
+import { drawGrid } from "../../web/static/js/gridview.js";
+import { RewardGraph } from "../../web/static/js/graph.js";
+import { reward as formatReward, typeset } from "../../web/static/js/format.js";
+
+const KEYS = { ArrowUp: "up", ArrowDown: "down", ArrowLeft: "left", ArrowRight: "right" };
+const CUES = { wall: "wall", danger: "danger", goal: "goal" };
+
+const MARKUP = `
+  <div class="rl-sim-body">
+    <div class="rl-sim-world">
+      <div class="grid-box" data-testid="grid" tabindex="0" role="group"
+           aria-label="Robot grid. Use the arrow keys to move the robot."></div>
+      <p class="rl-rules" data-testid="rules"></p>
+    </div>
+    <div class="rl-sim-side">
+      <div class="pad" role="group" aria-label="Move the robot">
+        <button type="button" class="up" data-testid="move-up" data-move="up" aria-keyshortcuts="ArrowUp">↑ Up</button>
+        <button type="button" class="left" data-testid="move-left" data-move="left" aria-keyshortcuts="ArrowLeft">← Left</button>
+        <button type="button" class="right" data-testid="move-right" data-move="right" aria-keyshortcuts="ArrowRight">Right →</button>
+        <button type="button" class="down" data-testid="move-down" data-move="down" aria-keyshortcuts="ArrowDown">↓ Down</button>
+        <button type="button" class="reset" data-testid="reset">↺ Reset</button>
+      </div>
+      <dl class="readout" data-testid="readout">
+        <div><dt>Current reward</dt><dd data-testid="current-reward">0</dd></div>
+        <div><dt>Total reward</dt><dd data-testid="total-reward">0</dd></div>
+        <div><dt>Moves</dt><dd data-testid="move-count">0</dd></div>
+      </dl>
+      <p class="message-box"><span class="label">Message:</span>
+        <span data-testid="message" aria-live="polite"></span></p>
+      <figure class="graph-figure">
+        <figcaption>Reward after each move <span class="rl-muted">(up: reward, down: penalty)</span></figcaption>
+        <div class="graph" data-testid="reward-graph" role="list" aria-label="Reward after each action"></div>
+      </figure>
+    </div>
+  </div>`;
+
+function render({ model, el }) {
+  el.classList.add("rewardlab-widget", "rl-simulator");
+  // JupyterLab's own shortcuts (arrow keys move between cells) stay out of the widget.
+  el.dataset.lmSuppressShortcuts = "true";
+  el.innerHTML = MARKUP;
+  const find = (id) => el.querySelector(`[data-testid=${id}]`);
+  const gridBox = find("grid");
+  const reset = find("reset");
+  const graph = new RewardGraph(find("reward-graph"));
+  let bars = 0;
+
+  function send(move) {
+    if (model.get("finished")) {
+      // The message already says to press Reset: point at the button.
+      reset.classList.remove("nudge");
+      void reset.offsetWidth;
+      reset.classList.add("nudge");
+      return;
+    }
+    model.send({ move });
+  }
+
+  function update() {
+    const tables = model.get("tables");
+    const history = model.get("history");
+    for (const button of el.querySelectorAll("[data-move]")) {
+      button.hidden = !tables.action_names.includes(button.dataset.move);
+    }
+    find("rules").textContent = typeset(model.get("rules"));
+    find("current-reward").textContent = history.length ? formatReward(model.get("current_reward")) : "0";
+    find("total-reward").textContent = formatReward(model.get("total_reward"));
+    find("move-count").textContent = `${history.length}`;
+    find("message").textContent = typeset(model.get("message"));
+    if (history.length < bars) {
+      graph.clear();
+      bars = 0;
+    }
+    for (; bars < history.length; bars += 1) {
+      const step = history[bars];
+      graph.add(bars + 1, step.reward, `${step.move}, ${step.event}`);
+    }
+    const last = history[history.length - 1];
+    const cue = last && CUES[last.event] ? { kind: CUES[last.event], move: last.move, state: model.get("state") } : null;
+    drawGrid(gridBox, tables, {
+      robot: model.get("state"),
+      trail: model.get("trail"),
+      cue,
+      label: `${tables.name}: the robot's world`,
+    });
+    if (!model.get("finished")) reset.classList.remove("nudge");
+  }
+
+  for (const button of el.querySelectorAll("[data-move]")) {
+    button.addEventListener("click", () => send(button.dataset.move));
+  }
+  reset.addEventListener("click", () => model.send({ reset: true }));
+  el.addEventListener("keydown", (event) => {
+    const move = KEYS[event.key];
+    if (!move || event.altKey || event.ctrlKey || event.metaKey) return;
+    event.preventDefault();
+    event.stopPropagation();
+    send(move);
+  });
+  const names = ["tables", "rules", "state", "trail", "history", "total_reward", "current_reward", "message", "finished"];
+  for (const name of names) model.on(`change:${name}`, update);
+  update();
+  return () => {
+    for (const name of names) model.off(`change:${name}`, update);
+  };
+}
+
+export default { render };
