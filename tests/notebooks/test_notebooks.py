@@ -18,6 +18,7 @@ its assertions still count. No notebook writes to stderr: that is where warnings
 from __future__ import annotations
 
 import difflib
+import re
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +43,8 @@ UNCOMPARED = {
     WIDGET: "widget",
 }
 """Output types whose content is not compared, only that the cell still shows one."""
+ANSI_COLOUR = re.compile(r"\x1b\[[0-9;]*m")
+"""IPython colours its tracebacks; a test report reads better without the escapes."""
 
 
 def read(path: Path) -> Any:
@@ -105,13 +108,15 @@ def execute(path: Path, folder: Path) -> Any:
     try:
         client.execute()
     except CellExecutionError as error:
-        failed = [
-            where(path, index, cell)
-            for index, cell in code_cells(notebook)
-            if any(output["output_type"] == "error" for output in cell.get("outputs", []))
-        ]
-        pytest.fail(f"{', '.join(failed) or path.name} raised:\n{error}", pytrace=False)
-    return notebook
+        failure = ANSI_COLOUR.sub("", str(error))
+    else:
+        return notebook
+    failed = [
+        where(path, index, cell)
+        for index, cell in code_cells(notebook)
+        if any(output["output_type"] == "error" for output in cell.get("outputs", []))
+    ]
+    pytest.fail(f"{', '.join(failed) or path.name} raised:\n{failure}", pytrace=False)
 
 
 def test_there_are_notebooks() -> None:
