@@ -22,10 +22,12 @@ from nbclient import NotebookClient
 
 # The same settings as tests/notebooks/test_notebooks.py: no timings in the cell metadata
 # (so a re-run changes nothing that did not change), one text per stream per cell, and a
-# scratch working directory, so nothing a notebook writes lands in the repository.
+# scratch working directory, so nothing a notebook writes lands in the repository; no
+# widget state either (a widget draws itself again when its cell runs).
 for name in sys.argv[1:]:
     path = Path(name)
     notebook = nbformat.read(path, as_version=4)
+    notebook.metadata.pop("widgets", None)
     began = time.perf_counter()
     with tempfile.TemporaryDirectory() as scratch:
         NotebookClient(
@@ -34,6 +36,7 @@ for name in sys.argv[1:]:
             kernel_name="python3",
             record_timing=False,
             coalesce_streams=True,
+            store_widget_state=False,
             resources={"metadata": {"path": scratch}},
         ).execute()
     nbformat.write(notebook, path)

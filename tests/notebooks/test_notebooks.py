@@ -103,6 +103,7 @@ def execute(path: Path, folder: Path) -> Any:
         kernel_name="python3",
         record_timing=False,
         coalesce_streams=True,
+        store_widget_state=False,
         resources={"metadata": {"path": str(folder)}},
     )
     try:

@@ -69,7 +69,8 @@ class Trainer(anywidget.AnyWidget):
         self._mdp = chosen.mdp()
         self._stands = standing_states(self._mdp)
         chosen_learner = learner(settings.get("algo", "q_learning"))
-        shown = {"algo": chosen_learner.name, "episodes": 500, "seed": 0, **settings}
+        rest = {key: value for key, value in settings.items() if key != "algo"}
+        shown = {"algo": chosen_learner.name, "episodes": 500, "seed": 0, **rest}
         super().__init__(
             tables=tables(chosen),
             settings=shown,

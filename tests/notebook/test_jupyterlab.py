@@ -1,0 +1,150 @@
+"""The widgets in a real JupyterLab, driven in Chromium: press Up, see it on both sides."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from playwright.sync_api import Page, expect
+
+NOTEBOOK = Path(__file__).resolve().parents[2] / "notebooks" / "05-widgets.ipynb"
+TOKEN = "rewardlab-test"
+
+pytestmark = pytest.mark.browser
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return int(sock.getsockname()[1])
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """JupyterLab on loopback, in a scratch folder holding a copy of the widgets notebook,
+    with its own settings (no news pop-up, no extension manager reaching PyPI)."""
+    root = tmp_path_factory.mktemp("lab")
+    shutil.copy(NOTEBOOK, root / NOTEBOOK.name)
+    settings = root / ".settings" / "@jupyterlab" / "apputils-extension"
+    settings.mkdir(parents=True)
+    (settings / "notification.jupyterlab-settings").write_text(
+        json.dumps({"fetchNews": "false", "checkForUpdates": False}), encoding="utf-8"
+    )
+    env = {
+        **os.environ,
+        "JUPYTER_CONFIG_DIR": str(root / ".config"),
+        "JUPYTER_RUNTIME_DIR": str(root / ".runtime"),
+        "JUPYTERLAB_SETTINGS_DIR": str(root / ".settings"),
+        "JUPYTERLAB_WORKSPACES_DIR": str(root / ".workspaces"),
+    }
+    port = free_port()
+    command = [
+        sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root",
+        "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
+        f"--IdentityProvider.token={TOKEN}", f"--ServerApp.root_dir={root}",
+        "--LabApp.expose_app_in_browser=True", "--LabApp.extension_manager=readonly",
+    ]  # fmt: skip
+    log = (root / "lab.log").open("w")
+    server = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT)
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                urllib.request.urlopen(f"{url}/api/status?token={TOKEN}", timeout=2)
+                break
+            except OSError:
+                if server.poll() is not None or time.monotonic() > deadline:
+                    log.flush()
+                    raise RuntimeError(
+                        "JupyterLab did not start:\n" + (root / "lab.log").read_text()
+                    ) from None
+                time.sleep(0.2)
+        yield url
+    finally:
+        server.terminate()
+        server.wait(timeout=20)
+        log.close()
+
+
+def run_all(page: Page) -> None:
+    page.wait_for_function("() => window.jupyterapp?.shell.currentWidget?.sessionContext")
+    page.evaluate(
+        """async () => {
+            const panel = window.jupyterapp.shell.currentWidget;
+            await panel.sessionContext.ready;
+            await window.jupyterapp.commands.execute("notebook:run-all-cells");
+        }"""
+    )
+
+
+def run_last_cell(page: Page) -> None:
+    page.evaluate(
+        """async () => {
+            const panel = window.jupyterapp.shell.currentWidget;
+            panel.content.activeCellIndex = panel.content.widgets.length - 1;
+            await window.jupyterapp.commands.execute("notebook:run-cell");
+        }"""
+    )
+
+
+def test_pressing_up_changes_the_widget_and_what_python_reads(
+    page: Page, lab: str, artifacts: Path
+) -> None:
+    page.set_viewport_size({"width": 1400, "height": 1000})
+    page.goto(f"{lab}/lab/tree/{NOTEBOOK.name}?token={TOKEN}")
+    run_all(page)
+    last_output = page.locator(".jp-Cell").last.locator(".jp-OutputArea-output")
+    expect(last_output).to_have_text("0 moves this episode, total reward +0", timeout=60_000)
+
+    sim = page.locator(".rl-simulator")
+    sim.get_by_test_id("move-up").click()  # at the start, up is the edge: −5
+    expect(sim.get_by_test_id("current-reward")).to_have_text("−5")
+    expect(sim.get_by_test_id("total-reward")).to_have_text("−5")
+    expect(sim.get_by_test_id("move-count")).to_have_text("1")
+    expect(sim.get_by_test_id("message")).to_have_text("hit the wall: −5")
+    expect(sim.get_by_test_id("reward-bar")).to_have_count(1)
+    # The arrow keys work on the grid, and JupyterLab does not take them for itself.
+    sim.get_by_test_id("grid").focus()
+    page.keyboard.press("ArrowRight")
+    expect(sim.get_by_test_id("total-reward")).to_have_text("−6")
+    expect(sim.get_by_test_id("reward-bar")).to_have_count(2)
+    sim.screenshot(path=str(artifacts / "notebook-simulator.png"))
+
+    run_last_cell(page)  # Python reads the moves the page made
+    expect(last_output).to_have_text("2 moves this episode, total reward -6", timeout=30_000)
+
+
+def test_the_trainer_redraws_while_it_trains(page: Page, lab: str, artifacts: Path) -> None:
+    page.set_viewport_size({"width": 1400, "height": 1500})  # the whole widget in view
+    page.goto(f"{lab}/lab/tree/{NOTEBOOK.name}?token={TOKEN}")
+    run_all(page)
+    trainer = page.locator(".rl-trainer")
+    expect(trainer.get_by_test_id("episodes")).to_have_text("300 of 300 episodes", timeout=60_000)
+    # Record every progress text the widget shows during a run started from its button.
+    trainer.get_by_test_id("episodes").evaluate(
+        """(node) => {
+            window.seen = [];
+            new MutationObserver(() => window.seen.push(node.textContent))
+                .observe(node, { childList: true, characterData: true, subtree: true });
+        }"""
+    )
+    trainer.get_by_test_id("train").click()
+    status = trainer.get_by_test_id("status")
+    expect(status).to_contain_text("Trained 300 episodes in", timeout=60_000)
+    seen = page.evaluate("window.seen")
+    assert seen[-1] == "300 of 300 episodes"
+    assert len(set(seen)) > 20, seen  # it redrew as it went, not once at the end
+    expect(trainer.get_by_test_id("verdicts").locator("li")).to_have_count(3)
+    expect(trainer.locator(".qtable tbody tr")).to_have_count(25)
+    expect(trainer.locator(".curve")).to_have_count(1)
+    trainer.screenshot(path=str(artifacts / "notebook-trainer.png"))

@@ -1,0 +1,92 @@
+"""The Simulator widget: the kernel takes each step, and Python reads what the widget shows."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from rewardlab.envs.maps import load_map
+from rewardlab.envs.tables import tables
+from rewardlab.notebook import Simulator
+
+
+def press(sim: Simulator, **content: Any) -> None:
+    """What the widget's front end sends when a button or an arrow key is pressed."""
+    sim._on_front_end(sim, content, [])
+
+
+def test_a_shortest_route_pays_plus_3_and_ends_the_episode() -> None:
+    sim = Simulator("chapter")
+    for move in ["right"] * 4 + ["down"] * 4:
+        assert sim.move(move)
+    assert sim.total_reward == 3.0 and sim.current_reward == 10.0
+    assert [step["reward"] for step in sim.history] == [-1.0] * 7 + [10.0]
+    assert sim.history[-1] == {
+        "move": "down",
+        "reward": 10.0,
+        "event": "goal",
+        "message": (
+            "reached the goal: +10  Goal reached! Total reward +3. Press Reset to play again."
+        ),
+        "state": 24,
+    }
+    assert sim.trail == [0, 1, 2, 3, 4, 9, 14, 19, 24] and sim.state == 24
+    assert sim.finished
+    # After the goal nothing moves until Reset.
+    assert not sim.move("up")
+    assert len(sim.history) == 8
+    assert sim.message == "The episode is over: press Reset to play again."
+
+
+def test_the_buttons_send_moves_that_python_sees() -> None:
+    sim = Simulator("chapter")
+    press(sim, move="up")
+    assert (sim.current_reward, sim.total_reward, sim.message) == (-5.0, -5.0, "hit the wall: -5")
+    assert sim.trail == [0, 0]
+    for move in ("right", "right", "down"):
+        press(sim, move=move)
+    assert sim.history[-1]["message"] == "entered danger: -10"
+    assert sim.total_reward == -17.0
+    press(sim, reset=True)
+    assert (sim.history, sim.trail, sim.total_reward, sim.finished) == ([], [0], 0.0, False)
+    assert [len(e.moves) for e in sim.episodes] == [4, 0]
+    press(sim, move=3)  # not a move name: ignored
+    assert sim.history == []
+
+
+def test_the_widget_gets_the_pages_tables_and_rules() -> None:
+    world = load_map("cliff")
+    sim = Simulator(world)
+    assert sim.tables == tables(world)
+    assert sim.rules.startswith("Rewards: goal −1, move −1, wall −1, danger −100")
+    assert "danger sends the robot back to the start" in sim.rules
+
+
+def test_a_line_world_only_moves_left_and_right() -> None:
+    sim = Simulator("line")
+    assert not sim.move("up")
+    assert sim.message == "This world only moves left and right."
+    assert sim.move("right") and sim.state == 1
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_the_same_seed_slips_the_same_way_and_a_slip_names_where_it_went(seed: int) -> None:
+    moves = ["right", "right", "down", "down", "right", "down"]
+    a, b = Simulator("slippery", seed=seed), Simulator("slippery", seed=seed)
+    for move in moves:
+        a.move(move)
+        b.move(move)
+    assert a.history == b.history
+    for step, before in zip(a.history, a.trail, strict=False):
+        if step["message"].startswith("slipped and moved"):
+            went = step["message"].split()[3].rstrip(":")
+            assert went != step["move"]
+            delta = {"up": -4, "down": 4, "left": -1, "right": 1}[went]
+            assert step["state"] == before + delta
+
+
+def test_a_short_repr() -> None:
+    sim = Simulator("chapter")
+    sim.move("right")
+    assert repr(sim) == "<Simulator 'chapter': 1 moves, total reward -1>"

@@ -1,0 +1,59 @@
+"""The Trainer widget: a real training run, redrawn as it learns."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import rewardlab as rl
+from rewardlab.errors import ConfigError
+from rewardlab.notebook import Trainer
+
+
+def test_a_watched_run_is_the_same_bytes_as_train_and_redraws_as_it_goes() -> None:
+    trainer = Trainer("chapter", episodes=300, seed=4, pace=0)
+    seen: list[tuple[int, int]] = []
+    trainer.observe(lambda change: seen.append((change["new"], len(trainer.returns))), "done")
+    result = trainer.run()
+    assert np.array_equal(result.q, rl.train("chapter", episodes=300, seed=4).q)
+    assert trainer.result is result
+    done = [d for d, _ in seen if d]
+    assert done == sorted(done) and done[-1] == 300 and len(done) == 100
+    # Each redraw carries the returns of the episodes done so far.
+    assert all(n == d for d, n in seen if d)
+    assert trainer.q == result.q.tolist()
+    assert trainer.returns == result.returns.tolist()
+    assert result.path is not None and trainer.path == result.path.states
+    assert trainer.verdicts == result.verdicts()
+    assert not trainer.running and trainer.status.startswith("Trained 300 episodes in ")
+
+
+def test_nothing_is_decided_at_the_goal_or_on_a_cliff() -> None:
+    trainer = Trainer("cliff", episodes=100, pace=0)
+    trainer.run()
+    rows = trainer.world.rows()
+    cells = "".join(rows)
+    for state, kind in enumerate(cells):
+        if kind in "XG":
+            assert trainer.values[state] == 0.0 and trainer.best_actions[state] == []
+        else:
+            assert trainer.best_actions[state]
+
+
+def test_the_train_button_runs_and_a_bad_setting_is_said_not_raised_at_the_page() -> None:
+    trainer = Trainer("chapter", episodes=50, pace=0)
+    trainer._on_front_end(trainer, {"train": True}, [])
+    assert trainer.done == 50
+    broken = Trainer("chapter", episodes=50, alpha=2.0, pace=0)
+    broken._on_front_end(broken, {"train": True}, [])
+    assert broken.status.startswith("Not trained: alpha")
+    assert not broken.running
+    with pytest.raises(ConfigError, match="alpha"):
+        broken.run()
+
+
+def test_the_settings_shown_are_the_ones_trained_with() -> None:
+    trainer = Trainer("chapter", algo="SARSA", episodes=80, epsilon=0.2)
+    assert trainer.settings == {"algo": "sarsa", "episodes": 80, "seed": 0, "epsilon": 0.2}
+    assert trainer.label == "SARSA"
+    assert repr(trainer) == "<Trainer sarsa on 'chapter': 0 episodes>"
