@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh dev
 REWARDLAB_TEST_POSTGRES_URL="$(bash scripts/postgres.sh)"
 export REWARDLAB_TEST_POSTGRES_URL
-.venv/bin/ruff check src tests benchmarks
+.venv/bin/ruff check src tests benchmarks notebooks
 .venv/bin/mypy
 .venv/bin/lint-imports --no-cache
 exec .venv/bin/python -m pytest "$@"

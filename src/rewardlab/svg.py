@@ -154,7 +154,7 @@ def grid_svg(
     if path:
         points = " ".join("{:.1f},{:.1f}".format(*centre(s)) for s in path)
         parts.append(
-            _tag("polyline", points=points, fill="none", stroke=TRAIL, stroke_opacity="0.55",
+            _tag("polyline", points=points, fill="none", stroke=TRAIL, stroke_opacity="0.4",
                  stroke_width=max(2, size // 12), stroke_linecap="round", stroke_linejoin="round")
         )
         end_x, end_y = centre(path[-1])

@@ -106,6 +106,11 @@ def test_pressing_up_changes_the_widget_and_what_python_reads(
     last_output = page.locator(".jp-Cell").last.locator(".jp-OutputArea-output")
     expect(last_output).to_have_text("0 moves this episode, total reward +0", timeout=60_000)
 
+    # A plan draws itself (no widget): its grid has a value and arrows in every cell.
+    plan = page.locator(".jp-OutputArea-output", has=page.locator("svg[aria-label^='exact']"))
+    expect(plan.locator("polygon")).to_have_count(34)  # 24 cells, 10 of them with a tie
+    plan.screenshot(path=str(artifacts / "notebook-plan.png"))
+
     sim = page.locator(".rl-simulator")
     sim.get_by_test_id("move-up").click()  # at the start, up is the edge: −5
     expect(sim.get_by_test_id("current-reward")).to_have_text("−5")
