@@ -32,7 +32,7 @@ def modules_in(source: str) -> dict[str, str]:
 @pytest.mark.parametrize(
     ("widget", "views"),
     [
-        ("simulator", {"gridview.js", "graph.js", "format.js", "world.js"}),
+        ("simulator", {"gridview.js", "graph.js", "controls.js", "format.js", "world.js"}),
         ("trainer", {"chart.js", "gridview.js", "qtable.js", "world.js", "format.js"}),
     ],
 )

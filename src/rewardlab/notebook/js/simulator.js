@@ -4,6 +4,7 @@
 
 import { drawGrid } from "../../web/static/js/gridview.js";
 import { RewardGraph } from "../../web/static/js/graph.js";
+import { mountControls } from "../../web/static/js/controls.js";
 import { reward as formatReward, typeset } from "../../web/static/js/format.js";
 
 const KEYS = { ArrowUp: "up", ArrowDown: "down", ArrowLeft: "left", ArrowRight: "right" };
@@ -16,26 +17,7 @@ const MARKUP = `
            aria-label="Robot grid. Use the arrow keys to move the robot."></div>
       <p class="rl-rules" data-testid="rules"></p>
     </div>
-    <div class="rl-sim-side">
-      <div class="pad" role="group" aria-label="Move the robot">
-        <button type="button" class="up" data-testid="move-up" data-move="up" aria-keyshortcuts="ArrowUp">↑ Up</button>
-        <button type="button" class="left" data-testid="move-left" data-move="left" aria-keyshortcuts="ArrowLeft">← Left</button>
-        <button type="button" class="right" data-testid="move-right" data-move="right" aria-keyshortcuts="ArrowRight">Right →</button>
-        <button type="button" class="down" data-testid="move-down" data-move="down" aria-keyshortcuts="ArrowDown">↓ Down</button>
-        <button type="button" class="reset" data-testid="reset">↺ Reset</button>
-      </div>
-      <dl class="readout" data-testid="readout">
-        <div><dt>Current reward</dt><dd data-testid="current-reward">0</dd></div>
-        <div><dt>Total reward</dt><dd data-testid="total-reward">0</dd></div>
-        <div><dt>Moves</dt><dd data-testid="move-count">0</dd></div>
-      </dl>
-      <p class="message-box"><span class="label">Message:</span>
-        <span data-testid="message" aria-live="polite"></span></p>
-      <figure class="graph-figure">
-        <figcaption>Reward after each move <span class="rl-muted">(up: reward, down: penalty)</span></figcaption>
-        <div class="graph" data-testid="reward-graph" role="list" aria-label="Reward after each action"></div>
-      </figure>
-    </div>
+    <div class="rl-sim-side" data-testid="sim-controls"></div>
   </div>`;
 
 function render({ model, el }) {
@@ -43,6 +25,7 @@ function render({ model, el }) {
   // JupyterLab's own shortcuts (arrow keys move between cells) stay out of the widget.
   el.dataset.lmSuppressShortcuts = "true";
   el.innerHTML = MARKUP;
+  mountControls(el.querySelector("[data-testid=sim-controls]"));
   const find = (id) => el.querySelector(`[data-testid=${id}]`);
   const gridBox = find("grid");
   const reset = find("reset");

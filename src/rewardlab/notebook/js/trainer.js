@@ -23,7 +23,7 @@ const MARKUP = `
       <div class="grid-box" data-testid="grid"></div>
     </figure>
     <figure>
-      <figcaption>Learning curve <span class="rl-muted">(return per episode and its moving average)</span></figcaption>
+      <figcaption>Learning curve <span class="muted">(return per episode and its moving average)</span></figcaption>
       <div data-testid="curve"></div>
       <ul class="rl-verdicts" data-testid="verdicts"></ul>
     </figure>

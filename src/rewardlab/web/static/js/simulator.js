@@ -1,6 +1,7 @@
 // 8.9: the robot simulator. The map's tables arrive once; every move is computed right here.
 
 import { api } from "./api.js";
+import { mountControls } from "./controls.js";
 import { drawGrid } from "./gridview.js";
 import { RewardGraph } from "./graph.js";
 import { recordManual } from "./state.js";
@@ -15,6 +16,7 @@ export class Simulator {
   constructor(root, words) {
     this.root = root;
     this.words = words;
+    mountControls(root.querySelector("[data-testid=sim-controls]"));
     this.gridBox = root.querySelector("[data-testid=grid]");
     this.current = root.querySelector("[data-testid=current-reward]");
     this.total = root.querySelector("[data-testid=total-reward]");
