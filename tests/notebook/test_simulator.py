@@ -8,6 +8,7 @@ import pytest
 
 from rewardlab.envs.maps import load_map
 from rewardlab.envs.tables import tables
+from rewardlab.errors import ConfigError, MapNotFoundError
 from rewardlab.notebook import Simulator
 
 
@@ -84,6 +85,13 @@ def test_the_same_seed_slips_the_same_way_and_a_slip_names_where_it_went(seed: i
             assert went != step["move"]
             delta = {"up": -4, "down": 4, "left": -1, "right": 1}[went]
             assert step["state"] == before + delta
+
+
+def test_a_bad_seed_or_map_is_refused_by_name() -> None:
+    with pytest.raises(ConfigError, match="seed"):
+        Simulator("chapter", seed=-1)
+    with pytest.raises(MapNotFoundError, match="nowhere"):
+        Simulator("nowhere")
 
 
 def test_a_short_repr() -> None:

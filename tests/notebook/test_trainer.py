@@ -52,6 +52,14 @@ def test_the_train_button_runs_and_a_bad_setting_is_said_not_raised_at_the_page(
         broken.run()
 
 
+def test_a_misspelt_setting_or_a_negative_pace_is_refused_by_name() -> None:
+    with pytest.raises(ConfigError, match=r"'alhpa' is no setting of rewardlab\.train") as error:
+        Trainer("chapter", alhpa=0.1)
+    assert error.value.field == "alhpa"
+    with pytest.raises(ConfigError, match="pace must be 0 or more"):
+        Trainer("chapter", pace=-1)
+
+
 def test_the_settings_shown_are_the_ones_trained_with() -> None:
     trainer = Trainer("chapter", algo="SARSA", episodes=80, epsilon=0.2)
     assert trainer.settings == {"algo": "sarsa", "episodes": 80, "seed": 0, "epsilon": 0.2}

@@ -7,6 +7,7 @@ from typing import Any
 import anywidget
 import traitlets
 
+from rewardlab.checks import whole
 from rewardlab.envs.display import rules_line
 from rewardlab.envs.drive import Drive, Episode
 from rewardlab.envs.maps import World, load_map
@@ -44,6 +45,7 @@ class Simulator(anywidget.AnyWidget):
     finished = traitlets.Bool(False).tag(sync=True)
 
     def __init__(self, world: World | str = "chapter", *, seed: int = 0, **kwargs: Any) -> None:
+        whole(seed, "seed", 0)
         chosen = load_map(world) if isinstance(world, str) else world
         self._drive = Drive(
             chosen,

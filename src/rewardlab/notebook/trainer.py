@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import contextlib
+import inspect
+import math
 import time
 from typing import Any
 
@@ -17,9 +19,12 @@ from rewardlab.agents.training import train
 from rewardlab.envs.display import standing_states
 from rewardlab.envs.maps import World, load_map
 from rewardlab.envs.tables import tables
-from rewardlab.errors import RewardLabError
+from rewardlab.errors import ConfigError, RewardLabError
 from rewardlab.notebook.bundle import widget_css, widget_esm
 from rewardlab.planning.greedy import optimal_action_mask
+
+SETTINGS = frozenset(inspect.signature(train).parameters) - {"env", "watch", "progress"}
+"""What a Trainer passes on to :func:`rewardlab.train`."""
 
 
 class Trainer(anywidget.AnyWidget):
@@ -61,6 +66,15 @@ class Trainer(anywidget.AnyWidget):
     def __init__(
         self, world: World | str = "chapter", *, pace: float = 0.02, **settings: Any
     ) -> None:
+        unknown = sorted(set(settings) - SETTINGS)
+        if unknown:
+            raise ConfigError(
+                f"{unknown[0]!r} is no setting of rewardlab.train; "
+                f"the settings are {', '.join(sorted(SETTINGS))}",
+                field=unknown[0],
+            )
+        if not math.isfinite(pace) or pace < 0:
+            raise ConfigError(f"pace must be 0 or more seconds, got {pace!r}", field="pace")
         chosen = load_map(world) if isinstance(world, str) else world
         self.world = chosen
         self.pace = float(pace)
