@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 import rewardlab as rl
+from rewardlab.envs.maps import load_map
 from rewardlab.envs.mdp import TabularMDP
+from rewardlab.planning.paths import greedy_rollout
 from rewardlab.planning.value_iteration import MAX_SWEEPS, policy_evaluation, value_iteration
 
 LEFT, RIGHT = 0, 1
@@ -179,3 +181,12 @@ def test_a_probability_policy_is_evaluated_as_the_mixture() -> None:
         r[s] = 0.5 * -1 + 0.5 * (10.0 if s == 3 else -1.0)
     expected = np.linalg.solve(np.eye(5) - 0.9 * p, r)
     np.testing.assert_allclose(plan.v, expected, rtol=0, atol=1e-8)
+
+
+def test_a_walk_that_ends_on_the_small_goal_says_so() -> None:
+    # two-goals: the small goal (+2) two moves to the left, the goal (+10) four to the right.
+    greedy = rl.train("two-goals", episodes=300, seed=0, epsilon=0.0).path
+    assert greedy is not None and greedy.reached_goal
+    assert greedy.verdict() == "reached the small goal in 2 steps (total reward +1)"
+    optimal = greedy_rollout(load_map("two-goals").mdp(), rl.value_iteration("two-goals").q)
+    assert optimal.verdict() == "reached the goal in 4 steps (total reward +7)"

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from rewardlab.envs.layout import SMALL_GOAL
 from rewardlab.envs.mdp import Event, TabularMDP
 from rewardlab.limits import step_cap
 from rewardlab.planning.greedy import optimal_action_mask
@@ -34,6 +35,9 @@ class Rollout:
     """Moves can end elsewhere (slips): the walk shows intentions, not a sure outcome."""
     exact: bool = False
     """The policy is a planner's optimum, not something learned."""
+    goal: str = "goal"
+    """What the walk reached when it reached a goal: ``goal``, or ``small goal`` (a map's
+    ``g``, which ends the episode for less)."""
 
     @property
     def steps(self) -> int:
@@ -46,7 +50,10 @@ class Rollout:
     def verdict(self) -> str:
         """One sentence: where the walk ended and why."""
         if self.reached_goal:
-            text = f"reached the goal in {_steps(self.steps)} (total reward {self.total_reward:+g})"
+            text = (
+                f"reached the {self.goal} in {_steps(self.steps)} "
+                f"(total reward {self.total_reward:+g})"
+            )
         elif self.terminated:
             text = f"the episode ended after {_steps(self.steps)} without reaching the goal"
         elif self.loop and self.stochastic:
@@ -138,6 +145,11 @@ def greedy_rollout(
         seen.add(next_state)
         state = next_state
     stochastic = bool(np.any(mdp.prob.max(axis=2) < 1.0))
+    # Which goal the last move went to, when the model knows its map.
+    n_cols = len(mdp.rows[0]) if mdp.rows else 0
+    last = states[-1]
+    small = bool(reached_goal and n_cols and mdp.rows[last // n_cols][last % n_cols] == SMALL_GOAL)
     return Rollout(
-        states, actions, rewards, events, terminated, reached_goal, loop, stochastic, exact
+        states, actions, rewards, events, terminated, reached_goal, loop, stochastic, exact,
+        goal="small goal" if small else "goal",
     )
