@@ -10,12 +10,15 @@ from rewardlab.errors import ConfigError
 from rewardlab.notebook import Trainer
 
 
-def test_a_watched_run_is_the_same_bytes_as_train_and_redraws_as_it_goes() -> None:
-    trainer = Trainer("chapter", episodes=300, seed=4, pace=0)
+@pytest.mark.parametrize("backend", ["python", "numba"])
+def test_a_watched_run_is_the_same_bytes_as_train_and_redraws_as_it_goes(backend: str) -> None:
+    trainer = Trainer("chapter", episodes=300, seed=4, pace=0, backend=backend)
     seen: list[tuple[int, int]] = []
     trainer.observe(lambda change: seen.append((change["new"], len(trainer.returns))), "done")
     result = trainer.run()
-    assert np.array_equal(result.q, rl.train("chapter", episodes=300, seed=4).q)
+    plain = rl.train("chapter", episodes=300, seed=4, backend=backend)
+    assert result.backend == backend
+    assert np.array_equal(result.q, plain.q) and np.array_equal(result.returns, plain.returns)
     assert trainer.result is result
     done = [d for d, _ in seen if d]
     assert done == sorted(done) and done[-1] == 300 and len(done) == 100
