@@ -148,7 +148,7 @@ def test_reward_graph_bars_and_running_total(tmp_path: Path) -> None:
     ax = fig.axes[0]
     assert [bar.get_height() for bar in _bars(ax)] == rewards
     assert _ydata(ax.get_lines()[0]).tolist() == [-1.0, -11.0, -12.0, -2.0]
-    assert ax.get_title().endswith("(total -2)")
+    assert ax.get_title().endswith("(total −2)")
     colours = [bar.get_facecolor()[:3] for bar in ax.patches]
     assert colours[0] == colours[1] != colours[3]
     assert _save(fig, tmp_path / "rewards.png").startswith(PNG_MAGIC)

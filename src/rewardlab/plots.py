@@ -28,6 +28,7 @@ from rewardlab.agents.curves import moving_average
 from rewardlab.envs.layout import DANGER, EMPTY, GOAL, SMALL_GOAL, WALL
 from rewardlab.envs.maps import World
 from rewardlab.errors import ConfigError
+from rewardlab.svg import minus
 
 VALUE_COLOURS = "RdYlGn"
 """Red for bad, green for good: the same reading as the terminal's value table."""
@@ -375,7 +376,8 @@ def reward_graph(
         ax.set_xticklabels(list(labels), rotation=45, ha="right", fontsize=8)
     ax.set_xlabel("action")
     ax.set_ylabel("reward")
-    ax.set_title(f"{title} (total {values.sum():+g})")
+    # A true minus, as matplotlib writes its tick labels and the page its numbers.
+    ax.set_title(f"{title} (total {minus(f'{values.sum():+g}')})")
     ax.grid(axis="y", alpha=0.3)
     ax.legend(loc="best")
     return fig
