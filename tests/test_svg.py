@@ -114,6 +114,9 @@ def test_a_gymnasium_run_is_drawn_from_its_model() -> None:
     result = rl.train(gym.make("FrozenLake-v1", is_slippery=False), episodes=300, seed=0)
     grid, _ = svgs(parse(result._repr_html_()))
     assert len(list(grid.iter(f"{SVG}rect"))) == 16
+    # FrozenLake's 4 × 4 map SFFF / FHFH / FFFH / HFFG: one goal, its four holes as danger.
+    icons = texts(grid)
+    assert (icons.count("🚪"), icons.count("🏁"), icons.count("⚠️")) == (1, 1, 4)
     taxi = rl.train(gym.make("Taxi-v4"), episodes=50, seed=0)
     (curve,) = svgs(parse(taxi._repr_html_()))  # 500 states and no grid: the curve alone
     assert curve.attrib["aria-label"].startswith("return per episode")

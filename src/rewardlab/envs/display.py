@@ -11,7 +11,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from rewardlab.envs.layout import GOAL, START, WALL
+from rewardlab.envs.layout import DANGER, GOAL, START, WALL
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.envs.rewards import Rewards
 from rewardlab.svg import figure, grid_svg, minus
@@ -90,18 +90,23 @@ def world_html(world: Pictured) -> str:
 
 def model_rows(mdp: TabularMDP) -> tuple[str, ...] | None:
     """The model's map rows; for a grid model without them (Gymnasium's), plain cells with
-    its start, walls and goals marked; ``None`` when its states are no grid (Taxi)."""
+    its start, walls, goals and other ends marked (FrozenLake's holes as danger); ``None``
+    when its states are no grid (Taxi)."""
     if mdp.rows:
         return mdp.rows
     if mdp.shape is None:
         return None
     n_rows, n_cols = mdp.shape
+    goals = np.zeros(mdp.n_states, dtype=bool)
+    goals[mdp.next_state[mdp.goal & (mdp.prob > 0)]] = True
     cells = []
     for state in range(n_rows * n_cols):
         if mdp.blocked is not None and mdp.blocked[state]:
             cells.append(WALL)
-        elif mdp.terminal_mask[state]:
+        elif goals[state]:
             cells.append(GOAL)
+        elif mdp.terminal_mask[state]:
+            cells.append(DANGER)
         elif mdp.start[state] > 0:
             cells.append(START)
         else:
