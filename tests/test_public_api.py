@@ -43,7 +43,6 @@ def test_all_lists_the_design_names_and_each_resolves() -> None:
         "engine",
         "limits",
         "batch",
-        "svg",
         "notebook",
     }
     assert public - modules - {"register_envs"} <= set(rewardlab.__all__)

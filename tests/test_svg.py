@@ -10,7 +10,14 @@ import pytest
 import rewardlab as rl
 from rewardlab.envs.display import ties_of
 from rewardlab.envs.maps import map_names
-from rewardlab.svg import curve_svg, grid_svg, minus_in_numbers, nice_ticks, number
+from rewardlab.envs.svg import (
+    curve_svg,
+    grid_svg,
+    minus_in_numbers,
+    nice_ticks,
+    number,
+    tick,
+)
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -123,7 +130,11 @@ def test_a_gymnasium_run_is_drawn_from_its_model() -> None:
 
 
 def test_grid_and_curve_pieces() -> None:
-    assert [number(v) for v in (-0.434, 3.0, 0.0, -0.001, 6.196)] == ["−0.43", "3", "0", "0", "6.2"]
+    # Values as the page writes them (format.js): two decimals, true minus, no "−0.00".
+    assert [number(v) for v in (-0.434, 3.0, 0.0, -0.001, 6.196)] == [
+        "−0.43", "3.00", "0.00", "0.00", "6.20",
+    ]
+    assert [tick(v) for v in (-150.0, 0.0, 2.5, 100.0)] == ["−150", "0", "2.5", "100"]
     assert nice_ticks(-153.2, 0.0) == [-150.0, -100.0, -50.0, 0.0]
     assert nice_ticks(1, 500) == [100.0, 200.0, 300.0, 400.0, 500.0]
     assert minus_in_numbers("wall -5, a-b, -x") == "wall −5, a-b, -x"

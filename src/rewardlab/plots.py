@@ -27,8 +27,8 @@ from numpy.typing import ArrayLike, NDArray
 from rewardlab.agents.curves import moving_average
 from rewardlab.envs.layout import DANGER, EMPTY, GOAL, SMALL_GOAL, WALL
 from rewardlab.envs.maps import World
+from rewardlab.envs.svg import minus
 from rewardlab.errors import ConfigError
-from rewardlab.svg import minus
 
 VALUE_COLOURS = "RdYlGn"
 """Red for bad, green for good: the same reading as the terminal's value table."""

@@ -326,3 +326,10 @@ def test_a_step_cut_off_by_the_time_limit_still_bootstraps() -> None:
     assert (first["terminated"], first["future"]) == (False, 1.0)
     assert first["target"] == first["reward"] + 0.9 * 1.0
     assert all(update["target"] != update["reward"] for update in result.trace)
+
+
+@pytest.mark.parametrize("algo", ["q_learning", "monte_carlo"])
+def test_a_trace_must_start_at_an_episode_of_the_run_for_every_learner(algo: str) -> None:
+    # Monte Carlo records no trace, but a start past the run is still refused, by name.
+    with pytest.raises(rl.ConfigError, match="trace_from must be an episode of the run, 0 to 9"):
+        rl.train("chapter", algo=algo, episodes=10, trace=5, trace_from=10)

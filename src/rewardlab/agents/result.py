@@ -15,11 +15,11 @@ from rewardlab.agents.curves import moving_average, window_for
 from rewardlab.checks import whole
 from rewardlab.envs.display import model_picture
 from rewardlab.envs.mdp import TabularMDP
+from rewardlab.envs.svg import curve_svg, figure
 from rewardlab.errors import ConvergenceError
 from rewardlab.limits import step_cap
 from rewardlab.planning.greedy import greedy_policy, optimal_action_mask
 from rewardlab.planning.paths import Rollout, greedy_rollout
-from rewardlab.svg import curve_svg, figure
 
 
 @dataclass(frozen=True)

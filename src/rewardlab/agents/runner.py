@@ -39,6 +39,17 @@ class Snapshot(NamedTuple):
     successes: NDArray[np.bool_]
 
 
+def check_trace(trace: int, trace_from: int, episodes: int) -> None:
+    """``trace`` updates are a count, and ``trace_from`` an episode of the run."""
+    whole(trace, "trace", 0)
+    whole(trace_from, "trace_from", 0)
+    if trace_from >= max(1, episodes):
+        raise ConfigError(
+            f"trace_from must be an episode of the run, 0 to {episodes - 1}; got {trace_from}",
+            field="trace_from",
+        )
+
+
 def training_rng(seed: int) -> np.random.Generator:
     """The generator a run draws from: the first child of ``SeedSequence(seed)``."""
     return np.random.default_rng(np.random.SeedSequence(whole(seed, "seed", 0)).spawn(2)[0])
@@ -103,14 +114,7 @@ def run_td(
     assert learner.kernel is not None, f"{learner.name} has no TD kernel"
     engine = pick_backend(backend, mdp, config)
     rng = training_rng(seed)
-    whole(trace, "trace", 0)
-    whole(trace_from, "trace_from", 0)
-    if trace_from >= max(1, config.episodes):
-        raise ConfigError(
-            f"trace_from must be an episode of the run, 0 to {config.episodes - 1}; "
-            f"got {trace_from}",
-            field="trace_from",
-        )
+    check_trace(trace, trace_from, config.episodes)
     world = world_arrays(mdp)
     cap = step_cap(config.max_steps, mdp.max_steps)
     settings = learner_settings(learner.kernel, config, cap)

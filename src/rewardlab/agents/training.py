@@ -81,6 +81,10 @@ def train(
         max_steps=max_steps,
         q_init=q_init,
     )
+    from rewardlab.agents.runner import check_trace
+
+    # Every learner, not only the TD ones that record a trace: a request names a real episode.
+    check_trace(trace, trace_from, config.episodes)
     world = None
     if isinstance(env, str):
         from rewardlab.envs.maps import load_map

@@ -58,6 +58,14 @@ ACTION_LETTERS = {"pickup": "P", "dropoff": "D"}
 """Taxi's two actions that are not moves, drawn as a letter where the others get an arrow."""
 
 
+def move_of(name: str) -> Action | None:
+    """The grid move an action called ``name`` is (``up``, ``north``…), if it is one."""
+    key = name.lower()
+    if key.upper() in Action.__members__:
+        return Action[key.upper()]
+    return _COMPASS.get(key)
+
+
 def arrow_of(name: str) -> str | None:
     """How to draw the action called ``name`` (``up``, ``north``, ``pickup``…).
 
@@ -65,9 +73,5 @@ def arrow_of(name: str) -> str | None:
         A move's arrow, a letter for Taxi's pickup and drop-off, or ``None`` for a name
         the lab does not know how to draw.
     """
-    key = name.lower()
-    if key.upper() in Action.__members__:
-        return Action[key.upper()].arrow
-    if key in _COMPASS:
-        return _COMPASS[key].arrow
-    return ACTION_LETTERS.get(key)
+    move = move_of(name)
+    return move.arrow if move is not None else ACTION_LETTERS.get(name.lower())

@@ -11,10 +11,11 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from rewardlab.envs.actions import move_of
 from rewardlab.envs.layout import DANGER, GOAL, START, WALL
 from rewardlab.envs.mdp import TabularMDP
 from rewardlab.envs.rewards import Rewards
-from rewardlab.svg import figure, grid_svg, minus
+from rewardlab.envs.svg import figure, grid_svg, minus
 
 
 class Pictured(Protocol):
@@ -34,9 +35,6 @@ class Pictured(Protocol):
     def rows(self) -> tuple[str, ...]: ...
     def rules(self) -> dict[str, Any]: ...
 
-
-NAMED_DELTAS = {"up": (-1, 0), "down": (1, 0), "left": (0, -1), "right": (0, 1)}
-"""Gymnasium's grid envs name their actions; their moves follow from the names."""
 
 DANGER_WORDS = {
     "continue": "danger costs its penalty and the robot carries on",
@@ -115,11 +113,15 @@ def model_rows(mdp: TabularMDP) -> tuple[str, ...] | None:
 
 
 def model_deltas(mdp: TabularMDP) -> tuple[tuple[int, int], ...] | None:
+    """Each action's (row, column) change; Gymnasium's grid envs name their actions, and
+    the moves follow from the names (as their arrows do:
+    :func:`~rewardlab.envs.actions.arrow_of`)."""
     if mdp.deltas:
         return mdp.deltas
-    if all(name in NAMED_DELTAS for name in mdp.action_names):
-        return tuple(NAMED_DELTAS[name] for name in mdp.action_names)
-    return None
+    moves = [move_of(name) for name in mdp.action_names]
+    if any(move is None for move in moves):  # (Action.UP is 0: test for None, not truth)
+        return None
+    return tuple(move.delta for move in moves if move is not None)
 
 
 def model_picture(

@@ -10,9 +10,9 @@ from numpy.typing import NDArray
 
 from rewardlab.envs.display import model_picture, ties_of
 from rewardlab.envs.mdp import TabularMDP
+from rewardlab.envs.svg import figure
 from rewardlab.planning.greedy import TIE_TOLERANCE, optimal_action_mask
 from rewardlab.planning.paths import greedy_rollout
-from rewardlab.svg import figure
 
 
 @dataclass(frozen=True, eq=False)

@@ -52,12 +52,6 @@ async def train_trace(spec: TraceIn, request: Request, pool: PoolDep) -> dict[st
 
 def _trace(spec: TraceIn, job: Job) -> dict[str, Any]:
     world = _budgeted_world(spec)
-    if spec.trace_from >= spec.episodes:
-        raise ConfigError(
-            f"trace_from must be an episode of the run, 0 to {spec.episodes - 1}; "
-            f"got {spec.trace_from}",
-            field="trace_from",
-        )
     result = _run(world, spec, spec.seed, spec.trace, job, spec.trace_from)
     payload: dict[str, Any] = jsonable(
         {

@@ -1,9 +1,11 @@
 """SVG pictures from plain data: a grid of cells, and a learning curve.
 
 Worlds, plans and training results draw themselves with these in a notebook
-(``_repr_html_``). Everything is styled with SVG attributes, not CSS classes or a
-``<style>`` element, so a picture looks the same wherever it is shown, even where an HTML
-sanitizer strips styles (an untrusted notebook). The colours are the web page's.
+(``_repr_html_``, through :mod:`rewardlab.envs.display`). Like :mod:`rewardlab.envs.render`
+(whose emoji they use) they take plain data and know no world type. Everything is styled
+with SVG attributes, not CSS classes or a ``<style>`` element, so a picture looks the same
+wherever it is shown, even where an HTML sanitizer strips styles (an untrusted notebook).
+The colours are the web page's, and numbers are written as the page writes them.
 """
 
 from __future__ import annotations
@@ -11,6 +13,9 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from html import escape
+
+from rewardlab.envs.layout import DANGER, EMPTY, GOAL, SMALL_GOAL, START, WALL
+from rewardlab.envs.render import ROBOT, SYMBOLS
 
 INK = "#1d2433"
 MUTED = "#4a5568"
@@ -21,16 +26,16 @@ HEAT = (0x6F, 0x9D, 0xE9)
 """The colour of the best value; lower values fade towards white."""
 
 CELL_LOOK = {
-    "S": ("#ffffff", ACCENT, "🚪"),
-    "G": ("#e3f4ea", "#1e7b43", "🏁"),
-    "g": ("#fff6cf", "#b08600", "⭐"),
-    "X": ("#fbe7e5", "#b3261e", "⚠️"),
-    "#": ("#5b6270", "#5b6270", "🧱"),
-    ".": ("#ffffff", LINE, ""),
+    START: ("#ffffff", ACCENT),
+    GOAL: ("#e3f4ea", "#1e7b43"),
+    SMALL_GOAL: ("#fff6cf", "#b08600"),
+    DANGER: ("#fbe7e5", "#b3261e"),
+    WALL: ("#5b6270", "#5b6270"),
+    EMPTY: ("#ffffff", LINE),
 }
-"""Fill, border and icon of each kind of map cell."""
-
-ROBOT = "🤖"
+"""Fill and border of each kind of map cell."""
+ICONS = {**SYMBOLS, EMPTY: ""}
+"""The terminal's emoji of each cell, but none on a normal cell (its colour says it)."""
 
 
 def minus(text: str) -> str:
@@ -39,9 +44,15 @@ def minus(text: str) -> str:
 
 
 def number(value: float) -> str:
-    """A value for a cell: at most two decimals, no trailing zeros, true minus."""
-    text = f"{value:.2f}".rstrip("0").rstrip(".")
-    return minus("0" if text in ("-0", "") else text)
+    """A value as the page writes it (``format.js``): two decimals, a true minus, and no
+    sign on what shows as zero: ``−0.43``, ``8.00``, ``0.00``."""
+    text = f"{abs(value):.2f}"
+    return f"−{text}" if value < 0 and float(text) != 0 else text
+
+
+def tick(value: float) -> str:
+    """An axis label: as short as it can be, with a true minus (``−150``, ``2.5``)."""
+    return minus(f"{value:g}")
 
 
 def cell_size(n_cols: int, width: int = 560, largest: int = 48) -> int:
@@ -125,7 +136,8 @@ def grid_svg(
         for col, kind in enumerate(line):
             state = row * n_cols + col
             value = values[state] if values is not None else None
-            fill, border, icon = CELL_LOOK[kind]
+            fill, border = CELL_LOOK[kind]
+            icon = ICONS[kind]
             if value is not None and kind in ".S" and high > low:
                 fill = _heat((value - low) / (high - low))
             x, y = gap + col * pitch, gap + row * pitch
@@ -207,16 +219,16 @@ def curve_svg(
         return pad_top + (high - v) / (high - low) * plot_h
 
     parts = [_tag("title", escape(label))] if label else []
-    for tick in nice_ticks(low, high):
-        parts.append(_tag("line", x1=pad_left, x2=width - pad_right, y1=f"{y(tick):.1f}",
-                          y2=f"{y(tick):.1f}", stroke="#e6e9ef"))
-        parts.append(_tag("text", number(tick), x=pad_left - 6, y=f"{y(tick):.1f}", font_size=12,
+    for mark in nice_ticks(low, high):
+        parts.append(_tag("line", x1=pad_left, x2=width - pad_right, y1=f"{y(mark):.1f}",
+                          y2=f"{y(mark):.1f}", stroke="#e6e9ef"))
+        parts.append(_tag("text", tick(mark), x=pad_left - 6, y=f"{y(mark):.1f}", font_size=12,
                           text_anchor="end", dominant_baseline="central", fill=MUTED,
                           font_family="DejaVu Sans Mono, monospace"))
-    for tick in nice_ticks(1, max(1, n), 5):
-        parts.append(_tag("text", f"{tick:g}", x=f"{x(tick - 1):.1f}", y=height - pad_bottom + 16,
-                          font_size=12, text_anchor="middle", fill=MUTED,
-                          font_family="DejaVu Sans Mono, monospace"))
+    for episode in nice_ticks(1, max(1, n), 5):
+        parts.append(_tag("text", tick(episode), x=f"{x(episode - 1):.1f}",
+                          y=height - pad_bottom + 16, font_size=12, text_anchor="middle",
+                          fill=MUTED, font_family="DejaVu Sans Mono, monospace"))
     parts.append(_tag("text", "episode", x=pad_left + plot_w / 2, y=height - 6, font_size=12.5,
                       text_anchor="middle", fill=MUTED))
     parts.append(_tag("text", "return", x=14, y=pad_top + plot_h / 2, font_size=12.5,
