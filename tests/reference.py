@@ -149,3 +149,95 @@ def reference_values_from_outcomes(
         if delta < 1e-12:
             return value
     raise AssertionError("reference value iteration did not converge")
+
+
+def reference_ending(text: str, state: int, ended: bool) -> str:
+    """How landing in ``state`` ends an episode: by the map cell it is (``G`` goal, ``g``
+    small goal, ``X`` danger), or ``""`` when the episode goes on."""
+    if not ended:
+        return ""
+    grid = [line.replace(" ", "") for line in text.strip().splitlines() if line.strip()]
+    symbol = grid[state // len(grid[0])][state % len(grid[0])]
+    return {"G": "goal", "g": "small_goal", "X": "danger"}[symbol]
+
+
+def reference_chances(
+    text: str,
+    outcomes: dict[tuple[int, int], list[tuple[float, int, float, bool]]],
+    policy: dict[int, list[int]],
+    steps: int,
+) -> dict[str, float]:
+    """Following ``policy`` (each state's listed actions, chosen evenly) from the start for
+    at most ``steps`` moves: the expected total reward, the expected moves and the chance of
+    each ending, by a plain forward sweep of the probability of being in each state."""
+    grid = [line.replace(" ", "") for line in text.strip().splitlines() if line.strip()]
+    cols = len(grid[0])
+    start = next(r * cols + c for r, row in enumerate(grid) for c, x in enumerate(row) if x == "S")
+    here = {start: 1.0}
+    totals = {"return": 0.0, "moves": 0.0, "goal": 0.0, "small_goal": 0.0, "danger": 0.0}
+    for _ in range(steps):
+        after: dict[int, float] = {}
+        for state, mass in here.items():
+            totals["moves"] += mass
+            for action in policy[state]:
+                share = mass / len(policy[state])
+                for p, s2, r, ended in outcomes[(state, action)]:
+                    totals["return"] += share * p * r
+                    how = reference_ending(text, s2, ended)
+                    if how:
+                        totals[how] += share * p
+                    else:
+                        after[s2] = after.get(s2, 0.0) + share * p
+        here = after
+    totals["time_limit"] = sum(here.values())
+    return totals
+
+
+def reference_exploring_values(
+    outcomes: dict[tuple[int, int], list[tuple[float, int, float, bool]]],
+    gamma: float,
+    epsilon: float,
+) -> dict[tuple[int, int], float]:
+    """Q for a robot that makes its chosen move with probability 1 − ε and a uniformly random
+    one otherwise, by plain value iteration (the values SARSA learns with a constant ε)."""
+    states = sorted({state for state, _ in outcomes})
+    q = {key: 0.0 for key in outcomes}
+
+    def worth(state: int, action: int, value: dict[int, float]) -> float:
+        return sum(
+            p * (r + (0.0 if ended else gamma * value.get(s2, 0.0)))
+            for p, s2, r, ended in outcomes[(state, action)]
+        )
+
+    for _ in range(200_000):
+        value = {s: max(q[(s, a)] for a in range(4)) for s in states}
+        new = {}
+        for state, action in outcomes:
+            mean = sum(worth(state, b, value) for b in range(4)) / 4
+            new[(state, action)] = (1 - epsilon) * worth(state, action, value) + epsilon * mean
+        delta = max(abs(new[key] - q[key]) for key in q)
+        q = new
+        if delta < 1e-12:
+            return q
+    raise AssertionError("reference exploring value iteration did not converge")
+
+
+def reference_walk(
+    text: str,
+    outcomes: dict[tuple[int, int], list[tuple[float, int, float, bool]]],
+    q: dict[tuple[int, int], float],
+    steps: int = 1000,
+) -> tuple[int, float, str]:
+    """The greedy walk on ``q`` (first best action, moves as aimed): moves, total, ending."""
+    grid = [line.replace(" ", "") for line in text.strip().splitlines() if line.strip()]
+    cols = len(grid[0])
+    state = next(r * cols + c for r, row in enumerate(grid) for c, x in enumerate(row) if x == "S")
+    total = 0.0
+    for move in range(1, steps + 1):
+        values = [q[(state, a)] for a in range(4)]
+        action = values.index(max(values))
+        _, state, reward, ended = outcomes[(state, action)][0]
+        total += reward
+        if ended:
+            return move, total, reference_ending(text, state, ended)
+    return steps, total, "time_limit"

@@ -57,9 +57,21 @@ def _bars(ax: Axes) -> list[Rectangle]:
 def test_learning_curve_of_a_training_run(tmp_path: Path) -> None:
     result = rl.train("chapter", episodes=200, seed=0)
     fig = plots.learning_curve(result, window=10)
-    raw, smooth = fig.axes[0].get_lines()
+    raw, smooth, greedy = fig.axes[0].get_lines()
     assert np.array_equal(raw.get_ydata(), result.returns)
     assert np.allclose(_ydata(smooth)[9:], np.convolve(result.returns, np.ones(10) / 10, "valid"))
+    # Beside the training return, the greedy policy's return as it learned, dashed.
+    assert result.greedy is not None
+    assert np.array_equal(greedy.get_xdata(), result.greedy.episodes)
+    assert np.array_equal(_ydata(greedy), result.greedy.returns)
+    assert greedy.get_linestyle() == "--"
+    legend = fig.axes[0].get_legend()
+    assert legend is not None
+    labels = [text.get_text() for text in legend.get_texts()]
+    assert labels[0] == "training return per episode (exploring)"
+    assert labels[-1] == "greedy policy's return (no exploring)"
+    # A bare list of returns has no greedy curve to draw.
+    assert len(plots.learning_curve(result.returns.tolist()).axes[0].get_lines()) == 2
     assert _save(fig, tmp_path / "curve.png").startswith(PNG_MAGIC)
 
 

@@ -122,7 +122,7 @@ PASSAGES = [
     Passage("Maximization bias:", ("rewardlab experiment max-bias",)),
     Passage("| `shaping` |", ("rewardlab experiment shaping --seeds 20 --out figures/",), "\n"),
     Passage(
-        "Note Q(0, 0, down)",
+        "Note Q(row 1, column 1, down)",
         ("rewardlab train --map chapter --episodes 500 --seed 1", "rewardlab solve --map chapter"),
     ),
     # The examples table: one row per example, printed by `rewardlab examples ID`.
@@ -250,23 +250,31 @@ def test_the_note_on_the_trained_policy_names_the_arrows_that_differ() -> None:
     world = rewardlab.load_map("chapter")
     plan = rewardlab.value_iteration(world, gamma=0.9)
     result = rewardlab.train("chapter", algo="q_learning", episodes=500, seed=1)
-    worse, corner_ties = [], []
+    worse, ties = [], []
     for state, action in enumerate(result.policy):
         if action is None or action < 0:
             continue
-        row, col = divmod(state, world.shape[1])
         best = np.isclose(plan.q[state], plan.v[state], atol=1e-9)
         if not best[action]:
-            worse.append(f"({row}, {col})")
-        elif action != plan.policy[state] and max(row, col) <= 1:
-            corner_ties.append(f"({row}, {col})")  # optimal, but not the arrow solve draws
-    note = _passage(Passage("Note Q(0, 0, down)", ()))
-    assert len(worse) == 1
-    assert f"Only the arrow at {worse[0]} is not optimal" in note
-    assert corner_ties
-    for cell in corner_ties:
-        assert cell in note, cell
-    assert 'point "wrong"' not in note
+            worse.append(world.mdp().place(state))
+        elif action != plan.policy[state]:
+            ties.append(divmod(state, world.shape[1]))  # optimal, not value iteration's first
+    note = " ".join(_passage(Passage("Note Q(row 1, column 1, down)", ())).split())
+    assert worse == ["row 1, column 2"]
+    assert f"at {worse[0]} it points left" in note
+    # Six ties, named in the note by row and then column (counted from 1).
+    assert sorted(ties) == [(0, 0), (0, 3), (1, 1), (2, 1), (2, 2), (3, 1)]
+    assert "Six more arrows" in note
+    for phrase in (
+        "row 1, column 1",
+        "row 1, column 4",
+        "row 3, columns 2 and 3",
+        "row 4, column 2",
+        "row 2, column 2 up and left",
+    ):
+        assert phrase in note, phrase
+    tied = sum(int(plan.optimal_actions()[s].sum() > 1) for s in range(25) if plan.policy[s] >= 0)
+    assert f"it finds {tied} such cells" in note and tied == 10
 
 
 def test_the_row_of_8_10_quotes_the_lines_the_chapter_cuts_short() -> None:

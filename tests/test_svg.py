@@ -10,14 +10,8 @@ import pytest
 import rewardlab as rl
 from rewardlab.envs.display import ties_of
 from rewardlab.envs.maps import map_names
-from rewardlab.envs.svg import (
-    curve_svg,
-    grid_svg,
-    minus_in_numbers,
-    nice_ticks,
-    number,
-    tick,
-)
+from rewardlab.envs.numbers import minus_in_numbers, number
+from rewardlab.envs.svg import curve_svg, grid_svg, nice_ticks, tick
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -91,10 +85,16 @@ def test_a_run_draws_its_values_its_curve_and_its_verdicts() -> None:
     grid, curve = svgs(root)
     assert arrows(grid) == sum(len(t) for t in result.best_actions())
     lines = list(curve.iter(f"{SVG}polyline"))
-    assert [len(line.attrib["points"].split()) for line in lines] == [300, 300]
+    # The training return, its moving average, and the greedy policy's return at each of its
+    # points (every 6 episodes from 0 to 300: 51 of them), drawn dashed.
+    assert result.greedy is not None and len(result.greedy.episodes) == 51
+    assert [len(line.attrib["points"].split()) for line in lines] == [300, 300, 51]
+    assert lines[2].attrib["stroke-dasharray"] == "6 3"
     page = ET.tostring(root, encoding="unicode", method="text")
+    assert "training return, exploring included" in page and "greedy policy, no exploring" in page
     assert "The greedy walk reached the goal in 8 steps (total reward +3)." in page
-    assert "Its policy is optimal: as good as value iteration's." in page
+    assert result.diagnosis is not None and result.diagnosis.text in page
+    assert "Its greedy policy is optimal" in page
     assert repr(result) == (
         "<TrainResult q_learning on 'chapter': 300 episodes, seed 0, late success 100%, optimal>"
     )
@@ -126,7 +126,7 @@ def test_a_gymnasium_run_is_drawn_from_its_model() -> None:
     assert (icons.count("🚪"), icons.count("🏁"), icons.count("⚠️")) == (1, 1, 4)
     taxi = rl.train(gym.make("Taxi-v4"), episodes=50, seed=0)
     (curve,) = svgs(parse(taxi._repr_html_()))  # 500 states and no grid: the curve alone
-    assert curve.attrib["aria-label"].startswith("return per episode")
+    assert curve.attrib["aria-label"].startswith("training return per episode")
 
 
 def test_grid_and_curve_pieces() -> None:

@@ -19,6 +19,7 @@ if _typing.TYPE_CHECKING:
     from rewardlab.envs import (
         Action,
         DangerMode,
+        Ending,
         GridWorld,
         LineAction,
         LineWorld,
@@ -47,6 +48,7 @@ _SOURCES = {
     "rewardlab.envs": (
         "Action",
         "DangerMode",
+        "Ending",
         "GridWorld",
         "LineAction",
         "LineWorld",
@@ -97,6 +99,7 @@ __all__ = [
     "ConfigError",
     "ConvergenceError",
     "DangerMode",
+    "Ending",
     "GridWorld",
     "LayoutError",
     "LineAction",

@@ -53,6 +53,13 @@ SLIP_BELOW = 1.0
 
 DEFAULT_MAX_STEPS = 100
 """The step cap of an episode when neither the learner nor the environment sets one."""
+GREEDY_CURVE_POINTS = 50
+"""How many times a run measures its greedy policy (no exploration) as it learns: the greedy
+curve beside the training return."""
+GREEDY_CURVE_BUDGET = 20_000_000
+"""Outcome-steps (states × actions × outcomes × step cap, per point) a run may spend on its
+greedy curve; a larger model measures fewer points, and none when even two would not fit
+(a million-cell maze trains without one)."""
 
 
 def step_cap(requested: int | None = None, environment: int | None = None) -> int:

@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 from rewardlab.agents.curves import moving_average
 from rewardlab.envs.layout import DANGER, EMPTY, GOAL, SMALL_GOAL, WALL
 from rewardlab.envs.maps import World
-from rewardlab.envs.svg import minus
+from rewardlab.envs.numbers import minus
 from rewardlab.errors import ConfigError
 
 VALUE_COLOURS = "RdYlGn"
@@ -49,11 +49,16 @@ def _returns_of(result_or_returns: Any) -> NDArray[np.float64]:
 def learning_curve(
     result_or_returns: Any, *, window: int = 20, title: str = "Learning curve"
 ) -> Figure:
-    """Return per episode (faint) and its moving average (bold).
+    """Training return per episode (faint), its moving average (bold) and, for a run that
+    measured it, the greedy policy's return as it learned (dashed, no exploration).
+
+    The training return includes the random moves of exploring, so it alone can mislead:
+    on ``two-goals`` a robot that never explores scores better than one that found the
+    better goal; the greedy line shows what each has learned.
 
     Args:
-        result_or_returns: a ``TrainResult`` (its ``returns`` are used) or a sequence of
-            per-episode returns.
+        result_or_returns: a ``TrainResult`` (its ``returns`` and ``greedy`` curve are used)
+            or a sequence of per-episode returns.
         window: episodes in the moving average.
         title: the figure's title.
     """
@@ -61,16 +66,25 @@ def learning_curve(
     episodes = np.arange(1, returns.size + 1)
     fig = Figure(figsize=(7, 4), layout="constrained")
     ax = fig.add_subplot()
-    ax.plot(episodes, returns, color="tab:blue", alpha=0.3, linewidth=1, label="return per episode")
+    ax.plot(
+        episodes, returns, color="tab:blue", alpha=0.3, linewidth=1,
+        label="training return per episode (exploring)",
+    )
     ax.plot(
         episodes,
         moving_average(returns, window),
         color="tab:blue",
         linewidth=2.2,
-        label=f"moving average ({window} episodes)",
+        label=f"its moving average ({window} episodes)",
     )
-    ax.set_xlabel("episode")
-    ax.set_ylabel("total reward of the episode")
+    greedy = getattr(result_or_returns, "greedy", None)
+    if greedy is not None:
+        ax.plot(
+            greedy.episodes, greedy.returns, color="tab:orange", linewidth=2, linestyle="--",
+            marker=".", label="greedy policy's return (no exploring)",
+        )
+    ax.set_xlabel("episodes trained")
+    ax.set_ylabel("total reward of an episode")
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right")

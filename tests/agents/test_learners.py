@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import rewardlab as rl
+from rewardlab.envs.maps import load_map
 
 TD_ALGOS = ["q_learning", "sarsa", "expected_sarsa", "double_q"]
 ALL_ALGOS = [*TD_ALGOS, "monte_carlo"]
@@ -142,10 +143,13 @@ def test_a_greedy_policy_that_loops_is_reported() -> None:
     result = rl.train("maze", episodes=1, seed=0, epsilon=0.0)
     assert result.path is not None and not result.path.reached_goal
     assert result.optimal is False
+    # The maze's state 1 is the cell right of the start (row 1, column 2). The walk says what
+    # happened; the advice is the diagnosis's (one episode: still learning).
     assert result.path.verdict() == (
-        "the greedy policy loops after 3 steps (back at state 1) and never reaches the goal: "
-        "train longer or explore more"
+        "goes round in a loop after 3 steps (back at row 1, column 2) and never reaches the goal"
     )
+    assert result.path.states[-1] == 1 and load_map("maze").shape[1] > 2
+    assert result.diagnosis is not None and result.diagnosis.kind == "more-episodes"
 
 
 def test_evaluate_counts_successes_over_fresh_episodes() -> None:

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from rewardlab import train
-from rewardlab.agents.gym_loop import episode_successes
+from rewardlab.agents.gym_loop import NOT_THE_GOAL, episode_endings
 from rewardlab.envs.convert import as_mdp
+from rewardlab.envs.mdp import ENDINGS, Ending
 
 
 class HiddenModel(gym.Wrapper[Any, Any, Any, Any]):
@@ -76,10 +77,16 @@ def test_the_model_marks_each_toy_text_goal() -> None:
     assert taxi.goal.sum() == np.sum(taxi.terminated & (taxi.prob > 0))
 
 
-def test_model_free_success_rule() -> None:
-    ends = np.array([0.0, 1.0, math.nan, 0.0, 1.0])
-    # By reward: the best-paying end (1.0) is the goal; a cut-off episode never succeeds.
-    assert episode_successes(ends, [None] * 5).tolist() == [False, True, False, False, True]
-    # The env's own word wins where it gives one.
-    said = [True, False, True, None, None]
-    assert episode_successes(ends, said).tolist() == [True, False, False, False, True]
+def test_model_free_ending_rule() -> None:
+    ends = np.array([0.0, 1.0, math.nan, 0.0, 1.0, 0.5])
+    # By reward: the best-paying end (1.0) is the goal, another that pays more than nothing a
+    # small goal, the rest danger; a cut-off episode ran out of time, never a success.
+    by_reward = episode_endings(ends, [None] * 6).tolist()
+    assert [ENDINGS[code].label for code in by_reward] == [
+        "danger", "goal", "time_limit", "danger", "goal", "small_goal",
+    ]
+    # The env's own word wins where it gives one: "no success" never leaves a goal.
+    said = [int(Ending.GOAL), NOT_THE_GOAL, int(Ending.GOAL), None, NOT_THE_GOAL, None]
+    assert [ENDINGS[code].label for code in episode_endings(ends, said).tolist()] == [
+        "goal", "small_goal", "time_limit", "danger", "small_goal", "small_goal",
+    ]

@@ -24,8 +24,8 @@ def test_activity_1_with_the_chapter_rewards_passes(run: Run) -> None:
         "activity", "1", "--goal", "10", "--step", "-1", "--wall", "-5", "--danger", "-10"
     )
     assert (code, err) == (0, "")
-    assert " ✔ it reaches the goal in 12 steps, the shortest route (total reward -1)" in out
-    assert _row(out, "danger") == ["danger", "steps on danger (X)", "-10", "--danger"]
+    assert " ✔ it reaches the goal in 12 steps, the shortest route (total reward −1)" in out
+    assert _row(out, "danger") == ["danger", "steps on danger (X)", "−10", "--danger"]
     assert out.rstrip().endswith("passed")
 
 
@@ -33,9 +33,9 @@ def test_activity_1_goal_4_arrives_in_12_steps_and_warns_of_nothing(run: Run) ->
     code, out, err = run("activity", "1", "--goal", "4")
     assert (code, err) == (0, "")
     assert "staying safe" not in out and " ! " not in out
-    assert " ✔ it reaches the goal in 12 steps, the shortest route (total reward -7)" in out
+    assert " ✔ it reaches the goal in 12 steps, the shortest route (total reward −7)" in out
     assert _row(out, "goal") == ["goal", "reaches the goal (G)", "+4", "--goal"]
-    assert _row(out, "step") == ["step", "moves to a normal cell", "-1", "default"]
+    assert _row(out, "step") == ["step", "moves to a normal cell", "−1", "default"]
     assert "What the best robot does under this table (value iteration, γ = 0.9):" in out
 
 
@@ -44,10 +44,10 @@ def test_activity_1_reads_a_reward_table_file(run: Run, tmp_path: Path) -> None:
     mine.write_text('{"goal": 10, "step": -1, "wall": 0, "danger": -10}', encoding="utf-8")
     code, out, err = run("activity", "1", "--table", str(mine))
     assert (code, err) == (1, "")
-    assert _row(out, "wall") == ["wall", "bumps into a wall or the edge", "+0", "my-rewards.json"]
+    assert _row(out, "wall") == ["wall", "bumps into a wall or the edge", "0", "my-rewards.json"]
     assert (
         " ✘ it never arrives: it bumps into the edge of the map (↑) at row 1, column 1 over and "
-        "over, on purpose, +0 each time; under your table that is worth more to it than reaching "
+        "over, on purpose, 0 each time; under your table that is worth more to it than reaching "
         "the goal 12 moves away"
     ) in out
     assert out.rstrip().endswith("not yet: fix the ✘ lines")
@@ -126,6 +126,65 @@ def test_activity_2_checks_the_reward_table_too(run: Run, tmp_path: Path) -> Non
     table.write_text("danger = -20\n", encoding="utf-8")
     code, out, _ = run("activity", "2", str(grid), "--table", str(table), "--json")
     assert code == 0 and json.loads(out)["rewards"]["danger"] == -20.0
+
+
+@pytest.mark.parametrize("map_name", ["classroom", "chapter"])
+def test_activity_1_at_danger_minus_1_is_a_tie_on_both_maps(run: Run, map_name: str) -> None:
+    # −1 a danger cell is what −1 a move costs, and on both maps a route through danger is
+    # as short as the safe one: the tie is where they are equally good (tests/lessons).
+    code, out, err = run("activity", "1", "--map", map_name, "--danger", "-1")
+    assert (code, err) == (0, "")
+    assert (
+        " ! it may step on danger: your danger reward, −1, is exactly the tie, where a safe route "
+        "and a route through danger to the goal are equally good, so the best robot may go "
+        "either way (the path drawn keeps off danger); below −1 it would take a safe route"
+    ) in out
+    assert "it never steps on danger" not in out
+    code, out, _ = run("activity", "1", "--map", map_name, "--danger", "-1.5")
+    assert code == 0 and " ✔ it never steps on danger" in out and "tie" not in out
+    code, out, _ = run("activity", "1", "--map", map_name, "--danger", "-0.5", "--json")
+    report = json.loads(out)
+    assert report["enters_danger"] is True and report["danger_tie"] is False
+    assert report["danger_for_a_safe_route"] == -1.0
+    assert report["findings"][-1]["message"].endswith(
+        "below danger −1 it would take the safe route; at exactly −1 a safe route and a route "
+        "through danger are equally good (a tie)"
+    )
+
+
+def test_activity_1_danger_0_names_the_tie_at_minus_1(run: Run) -> None:
+    code, out, _ = run("activity", "1", "--danger", "0")
+    assert code == 0
+    assert (
+        " ! it walks through danger at row 5, column 3 rather than the safe route (12 steps); "
+        "below danger −1 it would take the safe route; at exactly −1 a safe route and a route "
+        "through danger are equally good (a tie)"
+    ) in out
+    assert "−1 or lower" not in out
+
+
+def test_activity_1_goal_minus_5_gets_a_remark_and_still_passes(run: Run) -> None:
+    code, out, _ = run("activity", "1", "--goal", "-5")
+    assert code == 0 and out.rstrip().endswith("passed")
+    # −(1 + 0.9 + … + 0.9¹⁰) − 5·0.9¹¹ = −8.43; back and forth for ever, −1/(1 − 0.9) = −10.
+    assert (
+        " ! the goal pays −5: a robot reaching the goal should normally receive a positive "
+        "reward (quiz question 8); here the best robot still reaches it, because anything else "
+        "is worth even less: from the start, arriving is worth −8.43 (γ = 0.9) and the best it "
+        "can do without reaching the goal is worth −10.00"
+    ) in out
+
+
+def test_activity_2_with_a_small_goal_says_it_stops_there(run: Run, tmp_path: Path) -> None:
+    grid = tmp_path / "two.txt"
+    grid.write_text("S . X . G\n. # . # .\ng . . . .\n. # . # .\n. . . . .\n", encoding="utf-8")
+    code, out, _ = run("activity", "2", str(grid))
+    assert code == 0
+    assert " ✔ it reaches the small goal in 2 steps, the shortest route (total reward +1)" in out
+    assert " ! it stops at the small goal (g) and never reaches the goal (G)" in out
+    code, out, _ = run("activity", "2", str(grid), "--json")
+    report = json.loads(out)
+    assert (report["ending"], report["reached_goal"], report["steps"]) == ("small_goal", False, 2)
 
 
 def test_activity_2_broken_map_exits_1_with_the_rule(run: Run, tmp_path: Path) -> None:
@@ -215,8 +274,8 @@ def test_activity_1_without_values_says_it_checked_the_default_table(run: Run) -
     lines = out.splitlines()
     assert lines[:2] == [
         "Activity 1: Reward table on the classroom map",
-        "No values given, so this checks the chapter's default table (goal +10, step -1, "
-        "wall -5, danger -10). Give your own: rewardlab activity 1 --table my-rewards.json, or "
+        "No values given, so this checks the chapter's default table (goal +10, step −1, "
+        "wall −5, danger −10). Give your own: rewardlab activity 1 --table my-rewards.json, or "
         "e.g. --goal 20 --step -1 --wall -3 --danger -15",
     ]
     assert lines[-1] == "passed (the default table, not yours)"
@@ -225,8 +284,8 @@ def test_activity_1_without_values_says_it_checked_the_default_table(run: Run) -
 def test_activity_1_names_the_values_left_at_their_default(run: Run) -> None:
     code, out, _ = run("activity", "1", "--goal", "5", "--danger", "-20")
     assert code == 0
-    assert _row(out, "wall") == ["wall", "bumps into a wall or the edge", "-5", "default"]
-    assert _row(out, "danger")[2:] == ["-20", "--danger"]
+    assert _row(out, "wall") == ["wall", "bumps into a wall or the edge", "−5", "default"]
+    assert _row(out, "danger")[2:] == ["−20", "--danger"]
     assert out.rstrip().endswith("\npassed")
     code, out, _ = run("activity", "1", "--goal", "5", "--json")
     assert json.loads(out)["defaults_used"] == ["step", "wall", "danger"]

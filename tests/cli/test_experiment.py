@@ -19,7 +19,10 @@ def test_run_prints_numbers_conclusion_and_writes_the_figure(run: Run, tmp_path:
     code, out, _ = run("experiment", "no-wall-penalty", "--seeds", "3", "--out", str(tmp_path))
     assert code == 0
     assert "wall 0" in out and "wall −5" in out
-    assert "first move a bump in 100% of 3 seeds, goal reached in 0%" in out
+    # Wilson's interval for 3 of 3 is [3/(3 + z²), 1] = [44%, 100%], for 0 of 3 [0, 56%].
+    assert "its first move is a bump in 100% of 3 seeds (95% interval 44–100%)" in out
+    assert "it reaches the goal in 0% (0–56%)" in out
+    assert "95% interval over them" in out  # the table's brackets say what they are
     assert (tmp_path / "experiment-no-wall-penalty.png").read_bytes()[:4] == b"\x89PNG"
 
 
@@ -31,6 +34,11 @@ def test_json_is_one_object(run: Run) -> None:
     assert code == 0 and data["seeds"] == [0, 1] and data["figure"] is None
     assert [arm["label"] for arm in data["arms"]] == ["+1 per move", "−1 per move"]
     assert len(data["arms"][0]["per_seed"]["reaches_goal"]) == 2
+    paid = data["arms"][0]["intervals"]["reaches_goal"]
+    assert set(paid) == {"mean", "low", "high", "n", "method"} and paid["n"] == 2
+    # What the conclusion states is in the findings, by measure and setting.
+    assert data["findings"]["reaches_goal"]["+1 per move"] == paid
+    assert set(data["findings"]["reaches_goal_difference"]) == {"−1 per move − +1 per move"}
 
 
 def test_errors_are_one_line(run: Run) -> None:

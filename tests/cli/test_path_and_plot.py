@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
+
 from .conftest import Run
 
 
@@ -16,8 +18,11 @@ def test_path_learns_the_optimal_route_and_beats_chance(run: Run) -> None:
     for key in ("steps", "total_reward", "reached_goal"):
         assert data["learned"][key] == data["optimum"][key]
     assert (data["learned"]["steps"], data["learned"]["total_reward"]) == (8, 3.0)
-    assert data["random_walk"]["episodes"] == 100
-    assert data["random_walk"]["mean_return"] < -50 < data["learned"]["total_reward"]
+    walk = data["random_walk"]
+    assert walk["mean_return"] < -50 < data["learned"]["total_reward"]
+    assert walk["success_rate"] == walk["endings"]["goal"]
+    assert sum(walk["endings"].values()) == pytest.approx(1.0, abs=1e-12)
+    assert data["diagnosis"]["kind"] == "optimal"
 
 
 def test_path_prints_each_step_with_its_reward(run: Run) -> None:
@@ -25,9 +30,15 @@ def test_path_prints_each_step_with_its_reward(run: Run) -> None:
     assert code == 0
     assert "learned (500 episodes): reached the goal in 12 steps (total reward -1)" in out
     assert "optimum (value iteration): reached the goal in 12 steps (total reward -1)" in out
-    rows = [line for line in out.splitlines() if line.startswith("│") and "(" in line]
+    rows = [line for line in out.splitlines() if line.startswith("│") and "row " in line]
     assert len(rows) == 12
-    assert rows[-1].split("│")[5].strip() == "goal"
+    # Cells as people read them: the door is row 1, column 1 (the top-left corner), the
+    # charging station row 6, column 8.
+    assert "learned route from row 1, column 1" in out
+    assert rows[0].split("│")[3].strip() == "row 1, column 2"
+    assert [cell.strip() for cell in rows[-1].split("│")[3:5]] == [
+        "row 6, column 8", "reached the goal",
+    ]
 
 
 def test_plot_writes_every_figure(run: Run, tmp_path: Path) -> None:

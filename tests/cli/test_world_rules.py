@@ -27,3 +27,9 @@ def test_play_refuses_slip_on_the_line_by_name(run: Run) -> None:
     code, out, err = run("play", "--map", "line", "--slip", "0.1")
     assert (code, out) == (2, "")
     assert err == "error: slip does not apply to the 1-D map 'line'; leave it out\n"
+
+
+def test_show_lists_the_small_goals_reward_where_the_map_has_one(run: Run) -> None:
+    code, out, _ = run("show", "--map", "two-goals")
+    assert code == 0
+    assert "rewards: goal +10  small goal +2  step -1  wall -5  danger -10" in out

@@ -18,6 +18,8 @@ from rewardlab.engine.kernel import (
     DOUBLE_Q,
     EXPECTED_SARSA,
     Q_LEARNING,
+    RANDOM,
+    RANDOM_BEST,
     SARSA,
     best_value,
     draw_outcome,
@@ -152,8 +154,15 @@ def test_epsilon_greedy_explores_below_epsilon_with_a_second_uniform() -> None:
     assert pick_action(q, 0, 3, 0.3, False, 1.0, [0.25, 0.7], 0) == (2, 1, 2)
     # u = 0.3 is not below ε: greedy, no tie, one uniform.
     assert pick_action(q, 0, 3, 0.3, False, 1.0, [0.3, 0.7], 0) == (1, 0, 1)
-    # A random action that happens to be the greedy one still counts as explored.
-    assert pick_action(q, 0, 3, 0.3, False, 1.0, [0.1, 0.4], 0) == (1, 1, 2)
+    # A random action that happens to be the greedy one is said to be so (RANDOM_BEST), and
+    # telling them apart draws nothing more.
+    assert pick_action(q, 0, 3, 0.3, False, 1.0, [0.1, 0.4], 0) == (1, RANDOM_BEST, 2)
+    assert (RANDOM, RANDOM_BEST) == (1, 2)
+    # A tie: a random move onto either of the tied best actions is one of the best.
+    tied = [5.0, 5.0, 1.0]
+    assert pick_action(tied, 0, 3, 0.3, False, 1.0, [0.1, 0.0], 0) == (0, RANDOM_BEST, 2)
+    assert pick_action(tied, 0, 3, 0.3, False, 1.0, [0.1, 0.5], 0) == (1, RANDOM_BEST, 2)
+    assert pick_action(tied, 0, 3, 0.3, False, 1.0, [0.1, 0.9], 0) == (2, RANDOM, 2)
 
 
 # ---------------------------------------------------------------- expected_value
@@ -193,19 +202,19 @@ Q_TABLE = [1.0, 2.0, 0.5, -1.0, 3.0, 3.0]  # 3 states × 2 actions
 @pytest.mark.parametrize("algo", [Q_LEARNING, SARSA, EXPECTED_SARSA])
 def test_a_terminal_step_has_no_future(algo: int) -> None:
     q = list(Q_TABLE)
-    old, future, target, new, next_action, _, at = td_update(
+    old, future, target, new, next_action, _, valued, table, at = td_update(
         algo, q, 6, 1, 5.0, True, 4, 2, 0.1, False, 1.0, 0.5, 0.9, [0.0, 0.0], 0
     )
     assert (old, future, target, new) == (2.0, 0.0, 5.0, 2.0 + 0.5 * 3.0)
     assert q == [1.0, 3.5, 0.5, -1.0, 3.0, 3.0]
-    assert next_action == -1 and at == 0
+    assert next_action == -1 and valued == -1 and table == 0 and at == 0
 
 
 def test_q_learning_targets_the_best_next_value() -> None:
     q = list(Q_TABLE)
     result = td_update(Q_LEARNING, q, 6, 0, 1.0, False, 2, 2, 0.1, False, 1.0, 0.5, 0.9, [0.0], 0)
     # future = max(0.5, −1) = 0.5; target = 1 + 0.9·0.5 = 1.45; new = 1 + 0.5·0.45.
-    assert result == pytest.approx((1.0, 0.5, 1.45, 1.225, -1, 0, 0), abs=1e-15)
+    assert result == pytest.approx((1.0, 0.5, 1.45, 1.225, -1, 0, -1, 0, 0), abs=1e-15)
     assert q[0] == result[3]
 
 
@@ -214,7 +223,8 @@ def test_sarsa_targets_the_next_action_it_picks() -> None:
     # ε = 0.5, u = 0.2 explores: action int(0.9 · 2) = 1 of state 1, worth −1.
     result = td_update(SARSA, q, 6, 0, 1.0, False, 2, 2, 0.5, False, 1.0, 0.5, 0.9, [0.2, 0.9], 0)
     target = 1.0 + 0.9 * -1.0
-    assert result == (1.0, -1.0, target, 1.0 + 0.5 * (target - 1.0), 1, 1, 2)
+    # It is a random move, not a best one (RANDOM), and the future values that move (1).
+    assert result == (1.0, -1.0, target, 1.0 + 0.5 * (target - 1.0), 1, RANDOM, 1, 0, 2)
 
 
 def test_expected_sarsa_targets_the_policy_average() -> None:
@@ -225,7 +235,7 @@ def test_expected_sarsa_targets_the_policy_average() -> None:
     future = 0.5 * (0.5 + -1.0) / 2 + 0.5 * 0.5  # ε·mean + (1 − ε)·max
     assert result[1] == pytest.approx(future, abs=1e-15)
     assert result[2] == pytest.approx(1.0 + 0.9 * future, abs=1e-15)
-    assert result[4:] == (-1, 0, 0)
+    assert result[4:] == (-1, 0, -1, 0, 0)
 
 
 @pytest.mark.parametrize(("coin", "table"), [(0.49, "A"), (0.5, "B")])
@@ -244,7 +254,8 @@ def test_double_q_updates_the_table_its_coin_picks(coin: float, table: str) -> N
     target = 1.0 + 0.9 * future
     old = best[1]
     new = old + 0.5 * (target - old)
-    assert result == (old, future, target, new, -1, 0, 1)
+    # The future values the updating table's best next action; the table is said (A 0, B 1).
+    assert result == (old, future, target, new, -1, 0, best_next, "AB".index(table), 1)
     updated, kept = (q[1], q[n_pairs + 1]) if table == "A" else (q[n_pairs + 1], q[1])
     assert (updated, kept) == (new, other[1])
     assert q[2 * n_pairs + 1] == new + other[1]  # the sum table follows
@@ -258,7 +269,7 @@ def test_sarsa_and_expected_sarsa_follow_softmax_when_it_is_the_policy() -> None
     assert probs[0] < 0.9
     sarsa = td_update(SARSA, list(Q_TABLE), 6, 0, 1.0, False, 2, 2, 0.0, True, 1.0, 0.5, 0.9,
                       [0.9], 0)  # fmt: skip
-    assert sarsa[1] == -1.0 and sarsa[4:] == (1, 1, 1)
+    assert sarsa[1] == -1.0 and sarsa[4:] == (1, RANDOM, 1, 0, 1)
     expected = td_update(EXPECTED_SARSA, list(Q_TABLE), 6, 0, 1.0, False, 2, 2, 0.0, True, 1.0,
                          0.5, 0.9, [0.9], 0)  # fmt: skip
     assert expected[1] == pytest.approx(float(probs @ [0.5, -1.0]), rel=1e-12)

@@ -27,7 +27,7 @@ from rewardlab.agents.result import TrainResult
 from rewardlab.agents.runner import run_td, training_rng
 from rewardlab.engine.arrays import world_arrays
 from rewardlab.envs.convert import as_mdp
-from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.envs.mdp import Ending, Event, TabularMDP
 
 
 def binomial_tolerance(p: float, n: int) -> float:
@@ -49,11 +49,12 @@ def one_step_world(probs: list[float], goal_outcomes: list[bool]) -> TabularMDP:
     prob = np.zeros((n_states, 1, n_out))
     reward = np.zeros((n_states, 1, n_out))
     terminated = np.ones((n_states, 1, n_out), dtype=bool)
-    goal = np.zeros((n_states, 1, n_out), dtype=bool)
+    ending = np.zeros((n_states, 1, n_out), dtype=np.int8)
     next_state[0, 0] = np.arange(1, n_states)
     prob[0, 0] = probs
     reward[0, 0] = np.arange(1, n_states)
-    goal[0, 0] = goal_outcomes
+    # An ending that is not the goal is danger here (the episode ends either way).
+    ending[0, 0] = np.where(goal_outcomes, Ending.GOAL, Ending.DANGER)
     for s in range(1, n_states):
         next_state[s, 0] = s
         prob[s, 0, 0] = 1.0
@@ -67,7 +68,7 @@ def one_step_world(probs: list[float], goal_outcomes: list[bool]) -> TabularMDP:
         terminated=terminated,
         start=start,
         terminal=terminal,
-        reaches_goal=goal,
+        ending=ending,
         max_steps=5,
     )
 

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.rewards import Rewards
 from rewardlab.errors import ConfigError
 from rewardlab.lessons.activities import (
@@ -19,11 +20,28 @@ from rewardlab.lessons.activities import (
     check_grid,
     check_q_table,
     check_reward_table,
+    danger_for_a_safe_route,
     load_table,
 )
 
+from ..reference import reference_values
+
 CHAPTER_GRID = "S . . . .\n. . X . .\n. X . . .\n. . . X .\n. . . . G\n"
+CLASSROOM = (
+    "S . . . . . . .\n"
+    ". # # . # # . .\n"
+    ". . . . . . X .\n"
+    ". # # . # # . .\n"
+    ". . X . . . . .\n"
+    ". # # . # # . G\n"
+)
+DETOUR = "S . . . .\n. . . . .\nX X X X .\n. . . . .\nG . . . .\n"
+TWO_SHORTCUTS = "S X X X X\n. X . . .\n. . . # .\n. # X X G\n"
+"""A shortcut through four danger cells, a route through one, and a safe way round: from
+the table's danger −0.25 the first tie found is with the four-cell line, and only the
+next one, with the one-cell route, is d*."""
 SHORTEST = "it reaches the goal in 12 steps, the shortest route"
+MOVES = ((-1, 0), (0, 1), (1, 0), (0, -1))
 
 
 def _levels(report: ActivityReport) -> list[str]:
@@ -42,7 +60,7 @@ def test_the_chapter_table_passes_on_the_classroom() -> None:
     assert report.details["shortest_steps"] == 12
     assert report.details["reached_goal"] and not report.details["enters_danger"]
     assert report.drawing.splitlines()[0].split() == ["→"] * 7 + ["↓"]
-    assert _messages(report) == [f"{SHORTEST} (total reward -1)", "it never steps on danger"]
+    assert _messages(report) == [f"{SHORTEST} (total reward −1)", "it never steps on danger"]
 
 
 def test_a_small_goal_reward_still_arrives_by_the_shortest_route_without_a_warning() -> None:
@@ -50,16 +68,9 @@ def test_a_small_goal_reward_still_arrives_by_the_shortest_route_without_a_warni
     # (goal +4 next to danger −10), yet the best robot arrives just as before.
     report = check_reward_table({"goal": 4})
     assert report.passed and _levels(report) == ["ok", "ok"]
-    assert _messages(report)[0] == f"{SHORTEST} (total reward -7)"
+    assert _messages(report)[0] == f"{SHORTEST} (total reward −7)"
     assert report.details["rewards"]["goal"] == 4.0
     assert report.details["defaults_used"] == ["step", "wall", "danger"]
-
-
-def test_a_negative_goal_still_works_when_ending_the_episode_stops_the_costs() -> None:
-    # goal −5 "must be positive", said the old check; arriving still beats −1 a move forever.
-    report = check_reward_table({"goal": -5})
-    assert report.passed
-    assert _messages(report)[0] == f"{SHORTEST} (total reward -16)"
 
 
 @pytest.mark.parametrize(
@@ -75,14 +86,14 @@ def test_a_negative_goal_still_works_when_ending_the_episode_stops_the_costs() -
         (
             {"wall": 0},
             "it never arrives: it bumps into the edge of the map (↑) at row 1, column 1 over and "
-            "over, on purpose, +0 each time; under your table that is worth more to it than "
+            "over, on purpose, 0 each time; under your table that is worth more to it than "
             "reaching the goal 12 moves away",
             1,
         ),
         (
             {"goal": -20},
             "it never arrives: it goes back and forth between row 1, column 8 and row 2, column 8 "
-            "forever, -2 each time; under your table that is worth more to it than reaching the "
+            "forever, −2 each time; under your table that is worth more to it than reaching the "
             "goal 12 moves away",
             9,
         ),
@@ -126,25 +137,223 @@ def test_whether_the_best_route_crosses_danger_depends_on_gamma() -> None:
     assert short_sighted.details["danger_cells"] == [10]
     assert (short_sighted.details["steps"], short_sighted.details["shortest_safe_steps"]) == (4, 12)
     assert _messages(short_sighted) == [
-        "it reaches the goal in 4 steps, the shortest route (total reward -2)",
+        "it reaches the goal in 4 steps, the shortest route (total reward −2)",
         "it walks through danger at row 3, column 1 to save 8 steps over the safe route "
-        "(12 steps); with danger -11 or lower it would take the safe route",
+        "(12 steps); a safe route and a route through danger are equally good (a tie) at "
+        "danger ≈ −10.23; below that it would take the safe route",
     ]
-    # The threshold is measured: at −11 the best robot goes round, at −10 (above) it does not.
-    assert short_sighted.details["danger_for_a_safe_route"] == -11.0
-    round_it = check_reward_table({"danger": -11}, map_name="detour", gamma=0.9)
-    assert round_it.details["steps"] == 12 and not round_it.details["enters_danger"]
     patient = check_reward_table(Rewards(), map_name="detour", gamma=0.99)
     assert patient.details["steps"] == 12 and not patient.details["enters_danger"]
     assert _messages(patient) == [
-        "it reaches the goal in 12 steps (total reward -1): 8 more than the shortest route (4), "
+        "it reaches the goal in 12 steps (total reward −1): 8 more than the shortest route (4), "
         "to keep off danger",
         "it never steps on danger",
     ]
 
 
+def _routes_by_hand(text: str, gamma: float) -> list[tuple[float, float]]:
+    """Every route from S to G that never visits a cell twice, as ``(a, b)``: its discounted
+    return is ``a + b·d`` under the chapter's table with danger reward d.
+
+    These are all the candidates while every move costs: going round a loop only adds cost.
+    """
+    grid = [line.split() for line in text.strip().splitlines()]
+    n_rows, n_cols = len(grid), len(grid[0])
+    found: list[tuple[float, float]] = []
+
+    def walk(cell: tuple[int, int], seen: frozenset[tuple[int, int]], t: int, a: float, b: float):
+        for d_row, d_col in MOVES:
+            row, col = cell[0] + d_row, cell[1] + d_col
+            if not (0 <= row < n_rows and 0 <= col < n_cols) or (row, col) in seen:
+                continue
+            char, there = grid[row][col], seen | {(row, col)}
+            if char == "G":
+                found.append((a + gamma**t * 10.0, b))
+            elif char == "X":
+                walk((row, col), there, t + 1, a, b + gamma**t)
+            elif char != "#":
+                walk((row, col), there, t + 1, a - gamma**t, b)
+
+    walk((0, 0), frozenset({(0, 0)}), 0, 0.0, 0.0)
+    return found
+
+
+def _tie_by_hand(text: str, gamma: float) -> tuple[float, float]:
+    """(the best safe return, d*): a route through danger ties with the best safe one at
+    ``(safe − a) / b``, and d* is where the first of them does as d rises."""
+    routes = _routes_by_hand(text, gamma)
+    safe = max(a for a, b in routes if b == 0)
+    return safe, min((safe - a) / b for a, b in routes if b > 0)
+
+
+GAMMA = 0.9
+SAFE_12 = -sum(GAMMA**t for t in range(11)) + 10 * GAMMA**11
+"""Twelve moves round the danger: eleven at −1, then +10 (the classroom's and the detour's)."""
+TIES = [
+    # A danger cell on a route as long as the safe one replaces a move: they tie at −1.
+    pytest.param(CLASSROOM, -1.0, id="classroom"),
+    pytest.param(CHAPTER_GRID, -1.0, id="chapter"),
+    # 4 moves through one danger cell, −1 + 0.9·d − 0.9² + 0.9³·10, against 12 safe ones.
+    pytest.param(DETOUR, (SAFE_12 - (-1 - GAMMA**2 + 10 * GAMMA**3)) / GAMMA, id="detour"),
+    # 7 moves through row 2, column 2 (−1, d, then −1 four times, +10) against 9 safe ones.
+    pytest.param(
+        TWO_SHORTCUTS,
+        (
+            -sum(GAMMA**t for t in range(8))
+            + 10 * GAMMA**8
+            - (-1 - sum(GAMMA**t for t in range(2, 6)) + 10 * GAMMA**6)
+        )
+        / GAMMA,
+        id="two-shortcuts",
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "by_formula"), TIES)
+def test_the_danger_tie_found_by_hand_is_where_the_optimum_leaves_the_safe_route(
+    text: str, by_formula: float
+) -> None:
+    safe, tie = _tie_by_hand(text, GAMMA)
+    assert tie == pytest.approx(by_formula, abs=1e-12)
+    # The independent solver: V*(start) is the safe optimum up to d*, and more above it.
+    assert reference_values(text, GAMMA, danger=tie - 0.5)[(0, 0)] == pytest.approx(safe)
+    assert reference_values(text, GAMMA, danger=tie)[(0, 0)] == pytest.approx(safe)
+    assert reference_values(text, GAMMA, danger=tie + 0.5)[(0, 0)] > safe + 0.1
+
+
+@pytest.mark.parametrize(("text", "by_formula"), TIES)
+def test_the_danger_reward_of_the_tie_is_exact(text: str, by_formula: float) -> None:
+    safe, tie = _tie_by_hand(text, GAMMA)
+    # From just above the tie, and from danger −0.25, still a cost (so the robot arrives).
+    for danger in (tie + 0.5, -0.25):
+        world = load_map_text(text).replace(rewards=Rewards(danger=danger))
+        assert danger_for_a_safe_route(world, GAMMA) == pytest.approx(tie, abs=1e-12)
+    if text == TWO_SHORTCUTS:
+        # At −0.25 the best route is the top row's four danger cells; where its line meets
+        # the safe return is not d*: one division from the table's best route is not enough.
+        a, b = max(_routes_by_hand(text, GAMMA), key=lambda line: line[0] + line[1] * -0.25)
+        assert b == pytest.approx(sum(GAMMA**t for t in range(4)))
+        assert (safe - a) / b > tie + 1
+    report = check_grid(text, rewards={"danger": tie + 0.5})
+    assert report.details["danger_for_a_safe_route"] == pytest.approx(tie, abs=1e-12)
+
+
+def load_map_text(text: str) -> GridWorld:
+    return GridWorld.from_text(text)
+
+
+def _tie_words(tie: float) -> str:
+    """What the finding says of d* (negative here): exactly when two decimals are d*."""
+    if round(tie, 2) == pytest.approx(tie, abs=1e-12):
+        return (
+            f"below danger −{-tie:g} it would take the safe route; at exactly −{-tie:g} a safe "
+            "route and a route through danger are equally good (a tie)"
+        )
+    return (
+        "a safe route and a route through danger are equally good (a tie) at danger "
+        f"≈ −{-tie:.2f}; below that it would take the safe route"
+    )
+
+
+@pytest.mark.parametrize(("text", "by_formula"), TIES)
+def test_at_the_tie_the_finding_says_tie_below_safe_above_through_danger(
+    text: str, by_formula: float
+) -> None:
+    _, tie = _tie_by_hand(text, GAMMA)
+    below = check_grid(text, rewards={"danger": tie - 0.5})
+    assert not below.details["enters_danger"] and not below.details["danger_tie"]
+    assert _messages(below)[-1] == "it never steps on danger"
+    at = check_grid(text, rewards={"danger": tie})
+    assert at.details["danger_tie"] is True
+    assert at.details["danger_for_a_safe_route"] == pytest.approx(tie, abs=1e-12)
+    (tied,) = [f for f in at.findings if "tie" in f.message]
+    assert tied.level == "advice" and "is exactly the tie" in tied.message
+    assert "so the best robot may go either way" in tied.message
+    above = check_grid(text, rewards={"danger": tie + 0.5})
+    assert above.details["enters_danger"] and not above.details["danger_tie"]
+    assert above.findings[-1].level == "advice"
+    assert above.findings[-1].message.endswith(_tie_words(tie))
+
+
+def test_at_a_tie_the_classroom_says_so_whichever_way_the_path_drawn_goes() -> None:
+    # Danger −1 costs what a move costs: the path drawn keeps off danger only by tie order.
+    report = check_reward_table({"danger": -1})
+    assert report.details["steps"] == 12 and not report.details["enters_danger"]
+    assert _messages(report) == [
+        f"{SHORTEST} (total reward −1)",
+        "it may step on danger: your danger reward, −1, is exactly the tie, where a safe route "
+        "and a route through danger to the goal are equally good, so the best robot may go "
+        "either way (the path drawn keeps off danger); below −1 it would take a safe route",
+    ]
+    # The detour at its tie: the path drawn is the shorter one, through danger.
+    _, tie = _tie_by_hand(DETOUR, GAMMA)
+    detour = check_reward_table({"danger": tie}, map_name="detour")
+    assert detour.details["steps"] == 4 and detour.details["danger_cells"] == [10]
+    assert _messages(detour)[1] == (
+        "it may walk through danger: your danger reward is exactly the tie, where a safe route "
+        "(12 steps) and a route through danger to the goal are equally good, so the best robot "
+        "may go either way (the path drawn goes through danger at row 3, column 1); with any "
+        "lower danger reward it would take a safe route"
+    )
+
+
+def test_danger_above_the_tie_on_the_classroom_names_the_tie() -> None:
+    report = check_reward_table({"danger": 0})
+    assert report.details["danger_cells"] == [34]  # row 5, column 3
+    assert _messages(report) == [
+        f"{SHORTEST} (total reward 0)",
+        "it walks through danger at row 5, column 3 rather than the safe route (12 steps); "
+        "below danger −1 it would take the safe route; at exactly −1 a safe route and a route "
+        "through danger are equally good (a tie)",
+    ]
+    assert report.details["danger_for_a_safe_route"] == -1.0
+
+
+@pytest.mark.parametrize(
+    ("goal", "arriving", "elsewhere"),
+    [
+        # 11 moves at −1, then the goal; never arriving at best goes back and forth at −1.
+        (-5.0, -sum(GAMMA**t for t in range(11)) - 5 * GAMMA**11, -1 / (1 - GAMMA)),
+        (0.0, -sum(GAMMA**t for t in range(11)), -1 / (1 - GAMMA)),
+    ],
+)
+def test_a_goal_that_pays_nothing_or_less_gets_a_remark_with_what_the_robot_does(
+    goal: float, arriving: float, elsewhere: float
+) -> None:
+    # Quiz question 8: reaching the goal should normally pay a (large) positive reward.
+    report = check_reward_table({"goal": goal})
+    assert report.passed and report.details["steps"] == 12
+    assert report.details["start_value"] == pytest.approx(arriving, abs=1e-12)
+    assert reference_values(CLASSROOM, GAMMA, goal=goal)[(0, 0)] == pytest.approx(arriving)
+    shown = {-5.0: ("−5", "−8.43", "−10.00"), 0.0: ("0", "−6.86", "−10.00")}[goal]
+    assert (f"{arriving:.2f}", f"{elsewhere:.2f}") == tuple(s.replace("−", "-") for s in shown[1:])
+    assert _messages(report, "advice") == [
+        f"the goal pays {shown[0]}: a robot reaching the goal should normally receive a positive "
+        "reward (quiz question 8); here the best robot still reaches it, because anything else "
+        f"is worth even less: from the start, arriving is worth {shown[1]} (γ = 0.9) and the "
+        f"best it can do without reaching the goal is worth {shown[2]}"
+    ]
+
+
+def test_a_goal_that_costs_too_much_is_never_reached_and_the_remark_says_so() -> None:
+    report = check_reward_table({"goal": -20})
+    assert not report.passed and report.details["reached_goal"] is False
+    assert _messages(report, "advice") == [
+        "the goal pays −20: a robot reaching the goal should normally receive a positive reward "
+        "(quiz question 8); here the best robot never reaches it"
+    ]
+    # The cliff's own table pays −1 at the goal (Sutton & Barto): it still gets the remark.
+    cliff = check_reward_table(None, map_name="cliff")
+    assert cliff.details["steps"] == 13
+    arriving = -sum(GAMMA**t for t in range(13))
+    assert cliff.details["start_value"] == pytest.approx(arriving, abs=1e-12)
+    assert f"arriving is worth −{-arriving:.2f} (γ = 0.9)" in _messages(cliff, "advice")[0]
+    assert _messages(check_reward_table({"goal": 0.5}), "advice") == []
+
+
 def test_the_small_goal_is_a_named_event() -> None:
     settles = check_reward_table({"small_goal": 9}, map_name="two-goals")
+    assert settles.details["ending"] == "small_goal" and settles.details["reached_goal"] is False
     assert _messages(settles) == [
         "it reaches the small goal in 2 steps, the shortest route (total reward +8)",
         "it stops at the small goal (g) and never reaches the goal (G)",
@@ -152,6 +361,39 @@ def test_the_small_goal_is_a_named_event() -> None:
     unused = check_reward_table({"small_goal": 9})
     assert _messages(unused, "advice") == [
         "small_goal plays no part here: the classroom map has no small goal (g)"
+    ]
+
+
+# two-goals: g is 2 moves left (−1, then g), G 4 moves right (−1, −1, −1, then +10), so
+# −1 + 0.9·g = −1 − 0.9 − 0.81 + 0.729·10 ties at g = 6.2.
+SMALL_GOAL_TIE = (-GAMMA - GAMMA**2 + 10 * GAMMA**3) / GAMMA
+
+
+def test_a_small_goal_worth_as_much_as_the_goal_is_a_tie() -> None:
+    assert round(SMALL_GOAL_TIE, 12) == 6.2
+    tie = check_reward_table({"small_goal": SMALL_GOAL_TIE}, map_name="two-goals")
+    assert tie.details["goal_tie"] is True and tie.details["ending"] == "small_goal"
+    assert _messages(tie)[-1] == (
+        "reaching the goal (G) and stopping at the small goal (g) are equally good under your "
+        "table (a tie), so the best robot may do either (the path drawn ends at the small goal)"
+    )
+    below = check_reward_table({"small_goal": SMALL_GOAL_TIE - 0.5}, map_name="two-goals")
+    assert below.details["ending"] == "goal" and not below.details["goal_tie"]
+    assert _messages(below)[-1] == "it goes for the goal (G) rather than the small goal (g)"
+    above = check_reward_table({"small_goal": SMALL_GOAL_TIE + 0.5}, map_name="two-goals")
+    assert above.details["ending"] == "small_goal" and not above.details["goal_tie"]
+    assert _messages(above)[-1] == "it stops at the small goal (g) and never reaches the goal (G)"
+
+
+def test_a_grid_with_a_small_goal_says_the_robot_stops_there() -> None:
+    # g two moves down the first column; G behind a danger cell at the end of the top row.
+    grid = "S . X . G\n. # . # .\ng . . . .\n. # . # .\n. . . . .\n"
+    report = check_grid(grid)
+    assert report.details["ending"] == "small_goal" and report.details["steps"] == 2
+    assert _messages(report)[-3:] == [
+        "it reaches the small goal in 2 steps, the shortest route (total reward +1)",
+        "it never steps on danger",
+        "it stops at the small goal (g) and never reaches the goal (G)",
     ]
 
 

@@ -7,6 +7,7 @@ from typing import Any
 import pytest
 
 from rewardlab.envs.maps import load_map
+from rewardlab.envs.mdp import Ending
 from rewardlab.envs.tables import tables
 from rewardlab.errors import ConfigError, MapNotFoundError
 from rewardlab.notebook import Simulator
@@ -66,9 +67,23 @@ def test_the_widget_gets_the_pages_tables_and_rules() -> None:
 
 def test_a_line_world_only_moves_left_and_right() -> None:
     sim = Simulator("line")
-    assert not sim.move("up")
-    assert sim.message == "This world only moves left and right."
+    # From Python a move the world lacks is an error naming the moves; from the widget's
+    # keys (Up on the line) it is the message.
+    with pytest.raises(ConfigError, match="there is no move 'up' here; the moves are left, right"):
+        sim.move("up")
+    sim._on_front_end(sim, {"move": "up"}, [])
+    assert sim.message == "This world only moves left and right." and sim.state == 0
     assert sim.move("right") and sim.state == 1
+
+
+def test_move_says_whether_the_robot_left_its_cell() -> None:
+    sim = Simulator("chapter")
+    assert sim.move("up") is False  # the edge: −5, and the robot stays
+    assert (sim.state, sim.total_reward, len(sim.history)) == (0, -5.0, 1)
+    assert sim.move("right") is True and sim.state == 1
+    with pytest.raises(ConfigError, match="there is no move 'rigth'"):
+        sim.move("rigth")
+    assert len(sim.history) == 2
 
 
 @pytest.mark.parametrize("seed", [0, 3])
@@ -98,3 +113,23 @@ def test_a_short_repr() -> None:
     sim = Simulator("chapter")
     sim.move("right")
     assert repr(sim) == "<Simulator 'chapter': 1 moves, total reward -1>"
+
+
+def test_the_small_goal_and_a_restart_are_said_as_what_they_are() -> None:
+    # two-goals: the small goal (+2) is two moves left of the start; it ends the episode
+    # but is no success, and the message must not say "Goal reached".
+    sim = Simulator("two-goals")
+    sim.move("left")
+    sim.move("left")
+    assert sim.finished and sim.episode.ending is Ending.SMALL_GOAL
+    assert not sim.episode.reached_goal
+    assert sim.message == (
+        "reached the small goal: +2  Small goal reached: the episode is over, but the goal "
+        "pays more. Total reward +1. Press Reset to play again."
+    )
+    assert sim.episode.to_dict()["ending"] == "small_goal"
+    # The cliff sends the robot back to the start, and says so.
+    cliff = Simulator("cliff")
+    start = cliff.state
+    assert cliff.move("right") is False  # into the cliff, and back where it was
+    assert (cliff.state, cliff.message) == (start, "entered danger: -100, back to the start")

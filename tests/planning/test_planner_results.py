@@ -10,7 +10,7 @@ import pytest
 
 import rewardlab as rl
 from rewardlab.envs.maps import load_map
-from rewardlab.envs.mdp import TabularMDP
+from rewardlab.envs.mdp import Ending, TabularMDP
 from rewardlab.planning.paths import greedy_rollout
 from rewardlab.planning.value_iteration import MAX_SWEEPS, policy_evaluation, value_iteration
 
@@ -186,7 +186,9 @@ def test_a_probability_policy_is_evaluated_as_the_mixture() -> None:
 def test_a_walk_that_ends_on_the_small_goal_says_so() -> None:
     # two-goals: the small goal (+2) two moves to the left, the goal (+10) four to the right.
     greedy = rl.train("two-goals", episodes=300, seed=0, epsilon=0.0).path
-    assert greedy is not None and greedy.reached_goal
-    assert greedy.verdict() == "reached the small goal in 2 steps (total reward +1)"
+    # The small goal ends the episode, but it is no success: it is said apart from the goal.
+    assert greedy is not None and greedy.terminated and not greedy.reached_goal
+    assert greedy.ending is Ending.SMALL_GOAL and greedy.to_dict()["ending"] == "small_goal"
+    assert greedy.verdict() == "reached the small goal, not the goal, in 2 steps (total reward +1)"
     optimal = greedy_rollout(load_map("two-goals").mdp(), rl.value_iteration("two-goals").q)
     assert optimal.verdict() == "reached the goal in 4 steps (total reward +7)"

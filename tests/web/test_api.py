@@ -564,9 +564,18 @@ def test_meta_serves_the_learner_table_words_and_marks(client: TestClient) -> No
         "danger": "entered danger",
         "goal": "reached the goal",
         "stay": "the episode is over",
+        "small_goal": "reached the small goal",
     }
     assert meta["events"] == {event.label: event.message for event in Event}
+    # How an episode ends, one vocabulary: a success is the goal, the small goal said apart.
+    assert meta["endings"] == {
+        "time_limit": "ran out of time",
+        "goal": "reached the goal",
+        "small_goal": "reached the small goal",
+        "danger": "ended in danger",
+    }
     assert meta["slip_prefix"] == SLIP_PREFIX
+    assert meta["restart_suffix"] == ", back to the start"
     assert meta["marks"] == {"right": MARK_RIGHT, "wrong": MARK_WRONG, "blank": MARK_BLANK}
     assert meta["marks"] == client.get("/api/quiz").json()["marks"]
     assert meta["default_trace"] == limits.DEFAULT_TRACE

@@ -86,7 +86,11 @@ def test_moves_pay_the_chapter_rewards_and_add_labelled_bars(lab: Page) -> None:
         "−10",
     ]
     assert "negative" in (bar_list.nth(1).get_attribute("class") or "")
-    expect(bar_list.nth(1)).to_have_attribute("aria-label", "Move 2, up, wall: reward −5")
+    # A bar names what happened in the library's words: "hit the wall", not its label "wall".
+    expect(bar_list.nth(1)).to_have_attribute(
+        "aria-label", f"Move 2, up, {Event.WALL.message}: reward −5"
+    )
+    expect(bar_list.nth(0)).to_have_attribute("aria-label", "Move 1, right: reward −1")
 
 
 def test_the_goal_ends_play_until_reset(lab: Page) -> None:
@@ -205,7 +209,7 @@ def test_a_training_run_is_shown(lab: Page) -> None:
     arrows = lab.get_by_test_id("policy-grid").locator(".gv-arrow")
     assert len(set(arrows.evaluate_all("a => a.map((x) => x.dataset.state)"))) == 24
     lab.get_by_test_id("trace-next").click()
-    expect(lab.get_by_test_id("trace")).to_contain_text(f"Update 2 of {DEFAULT_TRACE}")
+    expect(lab.get_by_test_id("trace")).to_contain_text(f"Q-learning update 2 of {DEFAULT_TRACE}")
     formula = lab.get_by_test_id("trace").locator("[data-testid=trace-formula]")
     expect(formula).to_have_text(
         re.compile(r"^Q\(s,a\) ← −?\d+\.\d\d \+ 0\.1 × \(.*\) = −?\d+\.\d\d$")
@@ -317,7 +321,8 @@ def test_the_training_status_reads_as_sentences(lab: Page) -> None:
     expect(status).to_have_text(
         re.compile(
             r"^Trained 1 episode of Q-learning in [\d.]+ s \(\w+\)\. Its learned path: "
-            r"[a-z][^.]*\. Following its policy, it reached the goal in \d+% of 100 test runs\."
+            r"[a-z][^.]*\. In 100 test runs following its policy, \d+% reached the goal"
+            r"( and \d+% ran out of time)?\. Its greedy policy is (optimal|not optimal)"
         )
     )
     # One episode is one point on the curve: drawn as a dot.
@@ -439,8 +444,8 @@ def test_copying_a_map_keeps_its_rules(lab: Page) -> None:
         "Rewards: goal −1, normal move −1, wall or edge −1, danger −100 (then the robot goes "
         "back to the start). Time limit: 1000 moves, then the episode stops."
     )
-    lab.get_by_test_id("move-right").click()  # off the cliff
-    assert readout(lab) == ("−100", "−100", "entered danger: −100")
+    lab.get_by_test_id("move-right").click()  # off the cliff, and back to the start
+    assert readout(lab) == ("−100", "−100", "entered danger: −100, back to the start")
     expect(lab.locator("[data-testid=grid] .cell.robot")).to_have_attribute("data-state", "36")
 
     designer.locator("#design-from").select_option("slippery")

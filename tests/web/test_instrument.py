@@ -143,7 +143,9 @@ def test_the_learning_curve_has_axes_and_shows_the_learning(lab: Page) -> None:
     chart.locator("rect.catcher").hover(position={"x": 5, "y": 20})
     expect(chart.get_by_test_id("curve-readout")).to_have_text(
         re.compile(
-            r"^Episode \d+ · map cliff, Q-learning, ε = 0\.1: return −\d+, average −\d+\.\d\d"
+            r"^Episode \d+ · map cliff, Q-learning, ε = 0\.1: training return, exploring "
+            r"−\d+ this episode, average −\d+(\.\d\d)?; greedy policy, no exploring −\d+(\.\d\d)? "
+            r"(before any training|after \d+ episodes?)$"
         )
     )
     chart.get_by_test_id("curve-zoom").click()
@@ -343,8 +345,8 @@ def test_the_stepper_reaches_the_last_episode_and_names_ties(lab: Page) -> None:
     train(lab, **{EPISODES: "300"})
     trace = lab.get_by_test_id("trace")
     # At first every Q-value is 0: the first choice is a tie, and is called one.
-    expect(trace).to_contain_text(f"Update 1 of {DEFAULT_TRACE} · episode 1 of 300")
-    expect(trace).to_contain_text("had a tie: up, right, down, left were all its best at 0.00")
+    expect(trace).to_contain_text(f"Q-learning update 1 of {DEFAULT_TRACE} · episode 1 of 300")
+    expect(trace).to_contain_text("had a tie: up, right, down and left were all its best at 0.00")
     expect(lab.get_by_test_id("trace-grid").locator(".cell.highlight")).to_have_attribute(
         "data-state", "0"
     )
@@ -354,7 +356,7 @@ def test_the_stepper_reaches_the_last_episode_and_names_ties(lab: Page) -> None:
     lab.get_by_test_id("trace-last").click()
     expect(trace).to_contain_text("episode 300 of 300, move 1")
     # By the last episode the goal's reward has flowed back: the start is worth something.
-    expect(trace).to_contain_text("exploited: it took its best-known move")
+    expect(trace).to_contain_text("took its best-known move")
     row = lab.get_by_test_id("trace-qrow")
     expect(row.locator("td.changed")).to_have_count(1)
     following = lab.get_by_test_id("trace-next")
@@ -362,7 +364,9 @@ def test_the_stepper_reaches_the_last_episode_and_names_ties(lab: Page) -> None:
         if following.is_disabled():
             break
         following.click()
-    expect(trace).to_contain_text("(goal)")
+    expect(trace).to_contain_text(
+        "It reached the goal (+10) in row 5, column 5, which ends the episode"
+    )
 
 
 def test_the_q_table_and_the_grid_point_at_each_other(lab: Page) -> None:

@@ -7,7 +7,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from rewardlab.errors import ConfigError
 
-__all__ = ["moving_average", "window_for"]
+__all__ = ["late_count", "moving_average", "window_for"]
 
 
 def window_for(episodes: int) -> int:
@@ -16,6 +16,12 @@ def window_for(episodes: int) -> int:
     The page's chart (``chart.js``, ``windowFor``) uses the same rule.
     """
     return max(1, round(episodes / 25))
+
+
+def late_count(episodes: int) -> int:
+    """How many episodes make "the last tenth" of a run of ``episodes`` (at least one):
+    where late success, late return and the settling of the values are measured."""
+    return max(1, episodes // 10)
 
 
 def moving_average(values: ArrayLike, window: int) -> NDArray[np.float64]:

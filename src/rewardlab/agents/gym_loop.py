@@ -15,7 +15,7 @@ from rewardlab.agents.result import TrainResult
 from rewardlab.agents.runner import learner_settings, training_rng
 from rewardlab.engine import kernel
 from rewardlab.engine.arrays import as_lists, run_arrays
-from rewardlab.envs.mdp import best_endings
+from rewardlab.envs.mdp import Ending, endings_by_reward
 from rewardlab.errors import ConfigError
 from rewardlab.limits import step_cap
 
@@ -35,11 +35,12 @@ def train_by_stepping(
     is reset with seeds drawn from the run's seed, so a run is repeatable; for an env
     without randomness of its own the Q-table equals the kernel's for the same seed.
 
-    Without a model nobody says which ends are goals, so success is judged from what the
-    episodes show: ``info["is_success"]`` or ``info["event"] == "goal"`` when the env
-    reports them, else :func:`~rewardlab.envs.mdp.best_endings` over the ends this run
-    saw (the best-paying way to end counts, as for a model without labels). That is right
-    for FrozenLake, CliffWalking and Taxi once the goal has been reached at least once.
+    Without a model nobody says how each episode ended, so it is judged from what the
+    episodes show: ``info["ending"]`` (rewardlab's envs), ``info["is_success"]`` or
+    ``info["event"]`` when the env reports them, else
+    :func:`~rewardlab.envs.mdp.endings_by_reward` over the ends this run saw (the
+    best-paying way to end is the goal, as for a model without labels). That is right for
+    FrozenLake, CliffWalking and Taxi once the goal has been reached at least once.
 
     Raises:
         ConfigError: the env's spaces are not discrete, or the algorithm needs a model.
@@ -72,19 +73,19 @@ def train_by_stepping(
     explored = np.zeros(n, dtype=np.int64)
     end_reward = np.full(n, math.nan)
     """The reward of each episode's terminating step (NaN: cut off by the step cap)."""
-    reported: list[bool | None] = [None] * n
+    reported: list[int | None] = [None] * n
     env_seeds = np.random.SeedSequence(int(seed)).spawn(2)[1].generate_state(1)
     started = time.perf_counter()
     for episode in range(n):
         state, _ = env.reset(seed=int(env_seeds[0]) + episode)
         epsilon = float(settings.epsilons[episode])
-        action, was_explored = -1, 0
+        action, choice = -1, kernel.GREEDY
         for _ in range(cap):
             if at > low:
                 at = kernel.top_up(buf, at, rng)
             # As in the kernel, an action is chosen only when a step will take it.
             if action < 0:
-                action, was_explored, at = kernel.pick_action(
+                action, choice, at = kernel.pick_action(
                     q,
                     behaviour + state * n_actions,
                     n_actions,
@@ -94,11 +95,11 @@ def train_by_stepping(
                     buf,
                     at,
                 )
-            explored[episode] += was_explored
+            explored[episode] += choice != kernel.GREEDY
             following, r, ended, truncated, info = env.step(action)
             returns[episode] += r
             lengths[episode] += 1
-            *_, action, was_explored, at = kernel.td_update(
+            _, _, _, _, action, choice, _, _, at = kernel.td_update(
                 code,
                 q,
                 n_pairs,
@@ -117,7 +118,7 @@ def train_by_stepping(
             )
             if ended:
                 end_reward[episode] = r
-                reported[episode] = _reported_success(info)
+                reported[episode] = _reported_ending(info)
                 break
             if truncated:
                 break
@@ -136,32 +137,47 @@ def train_by_stepping(
         returns=returns,
         lengths=lengths,
         epsilons=np.asarray(settings.epsilons, dtype=np.float64),
-        successes=episode_successes(end_reward, reported),
+        endings=episode_endings(end_reward, reported),
         explored=explored,
         env_name=spec.id if spec is not None else type(env).__name__,
     )
 
 
-def episode_successes(
-    end_reward: np.ndarray[Any, np.dtype[np.float64]], reported: list[bool | None]
-) -> np.ndarray[Any, np.dtype[np.bool_]]:
-    """Which episodes reached a goal: as the env reported, else by :func:`best_endings`.
+NOT_THE_GOAL = -1
+"""What ``_reported_ending`` gives when the env says an ending is no success but not which
+ending it is (``info["is_success"]`` False): the rewards decide, never as the goal."""
+
+
+def episode_endings(
+    end_reward: np.ndarray[Any, np.dtype[np.float64]], reported: list[int | None]
+) -> np.ndarray[Any, np.dtype[np.int8]]:
+    """How each episode ended: as the env reported, else by :func:`endings_by_reward`.
 
     ``end_reward`` is the reward of each episode's terminating step (NaN where the step
-    cap cut it off: never a success); ``reported`` is the env's own verdict, if it gave one.
+    cap cut it off: the time limit); ``reported`` is the env's own word, if it gave one.
     """
     ended = ~np.isnan(end_reward)
-    judged = best_endings(np.nan_to_num(end_reward), ended)
-    told = np.array([flag is not None for flag in reported], dtype=bool)
-    said = np.array([bool(flag) for flag in reported], dtype=bool)
-    success: np.ndarray[Any, np.dtype[np.bool_]] = np.where(told, said, judged) & ended
-    return success
+    rewards = np.nan_to_num(end_reward)
+    codes = endings_by_reward(rewards, ended)
+    for episode, word in enumerate(reported):
+        if word is None or not ended[episode]:
+            continue
+        if word == NOT_THE_GOAL:
+            if codes[episode] == Ending.GOAL:
+                codes[episode] = Ending.SMALL_GOAL if rewards[episode] > 0 else Ending.DANGER
+        else:
+            codes[episode] = word
+    return codes
 
 
-def _reported_success(info: dict[str, Any]) -> bool | None:
-    """The env's own word on whether this end is a goal, if it says."""
+def _reported_ending(info: dict[str, Any]) -> int | None:
+    """The env's own word on how this episode ended, if it says: rewardlab's
+    ``info["ending"]``, else ``info["is_success"]`` (the goal, or :data:`NOT_THE_GOAL`),
+    else an ``info["event"]`` of ``goal``, ``small_goal`` or ``danger``."""
+    labels = {ending.label: ending for ending in Ending if ending is not Ending.TIME_LIMIT}
+    if info.get("ending") in labels:
+        return int(labels[info["ending"]])
     if "is_success" in info:
-        return bool(info["is_success"])
-    if "event" in info:
-        return bool(info["event"] == "goal")
-    return None
+        return int(Ending.GOAL) if info["is_success"] else NOT_THE_GOAL
+    ending = labels.get(str(info.get("event")))
+    return None if ending is None else int(ending)

@@ -38,6 +38,9 @@ class Learner:
     """Its update target, in the book's notation."""
     reference: str
     """Where the textbook introduces it."""
+    future_words: str
+    """How one update's future term is said for this learner (the update stepper and
+    :mod:`rewardlab.agents.explain` fill it in from a trace record)."""
     kernel: int | None
     """Its code in the TD kernel, or ``None`` (Monte Carlo has its own episode loop)."""
     aliases: tuple[str, ...] = ()
@@ -59,6 +62,7 @@ class Learner:
             "summary": self.summary,
             "target": self.target,
             "reference": self.reference,
+            "future_words": self.future_words,
             "aliases": list(self.aliases),
             "options": list(self.options),
             "needs_model": self.needs_model,
@@ -75,6 +79,7 @@ _TABLE = (
         ),
         target="r + γ·max_a' Q(s', a')",
         reference="Watkins 1989; Sutton & Barto §6.5",
+        future_words="where its best Q-value is {future}",
         kernel=kernel.Q_LEARNING,
         aliases=("q", "qlearning"),
     ),
@@ -87,6 +92,10 @@ _TABLE = (
         ),
         target="r + γ·Q(s', a'), a' the action taken next",
         reference="Rummery & Niranjan 1994; Sutton & Barto §6.4",
+        future_words=(
+            "where the move it takes next is {next_action} ({next_how}); that move's Q-value, "
+            "{future}, is the future"
+        ),
         kernel=kernel.SARSA,
     ),
     Learner(
@@ -95,6 +104,10 @@ _TABLE = (
         summary="Like SARSA, but averages over the next action instead of sampling it.",
         target="r + γ·Σ_a' π(a'|s') Q(s', a')",
         reference="van Seijen et al. 2009; Sutton & Barto §6.6",
+        future_words=(
+            "where its Q-values, weighted by how likely it is to take each move ({policy}), "
+            "average {future}"
+        ),
         kernel=kernel.EXPECTED_SARSA,
         aliases=("expected",),
     ),
@@ -107,6 +120,10 @@ _TABLE = (
         ),
         target="r + γ·Q₂(s', argmax_a' Q₁(s', a')), tables swapped by a coin flip",
         reference="van Hasselt 2010; Sutton & Barto §6.7",
+        future_words=(
+            "where table {table}'s best move is {next_action}, and table {other} values that "
+            "move at {future}"
+        ),
         kernel=kernel.DOUBLE_Q,
         aliases=("double_q_learning", "doubleq"),
     ),
@@ -119,6 +136,10 @@ _TABLE = (
         ),
         target="G, the discounted return that followed the first visit",
         reference="Sutton & Barto §5.4",
+        future_words=(
+            "Monte Carlo waited for the end of the episode: the rewards from this first "
+            "visit on, each discounted by γ per move, add up to G = {target}"
+        ),
         kernel=None,
         aliases=("mc", "first_visit_mc"),
         needs_model=True,

@@ -5,21 +5,25 @@ from __future__ import annotations
 from bisect import bisect_right
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from rewardlab.agents.config import TDConfig
-from rewardlab.agents.curves import moving_average, window_for
+from rewardlab.agents.curves import late_count, moving_average, window_for
 from rewardlab.checks import whole
 from rewardlab.envs.display import model_picture
-from rewardlab.envs.mdp import TabularMDP
+from rewardlab.envs.mdp import ENDINGS, Ending, TabularMDP, ending_shares, endings_said
 from rewardlab.envs.svg import curve_svg, figure
 from rewardlab.errors import ConvergenceError
 from rewardlab.limits import step_cap
 from rewardlab.planning.greedy import greedy_policy, optimal_action_mask
 from rewardlab.planning.paths import Rollout, greedy_rollout
+
+if TYPE_CHECKING:
+    from rewardlab.agents.diagnosis import Diagnosis
+    from rewardlab.planning.result import PlanResult
 
 
 @dataclass(frozen=True)
@@ -28,15 +32,49 @@ class Evaluation:
 
     episodes: int
     success_rate: float
+    """The share of episodes that reached the goal (and only the goal)."""
     mean_return: float
     mean_length: float
+    endings: dict[str, float] = field(default_factory=dict)
+    """The share of episodes with each ending (``goal``, ``small_goal``, ``danger``,
+    ``time_limit``); they sum to 1."""
 
-    def to_dict(self) -> dict[str, float]:
+    def to_dict(self) -> dict[str, Any]:
         return {
             "episodes": self.episodes,
             "success_rate": self.success_rate,
             "mean_return": self.mean_return,
             "mean_length": self.mean_length,
+            "endings": self.endings,
+        }
+
+
+@dataclass(frozen=True)
+class GreedyCurve:
+    """The greedy policy measured as the run learned: no exploration, exactly computed.
+
+    After ``episodes[i]`` training episodes (0: before any), acting greedily on the Q-table
+    from the start earns ``returns[i]`` on average within the step cap and ends in each way
+    with the chances in ``chances`` (see :mod:`rewardlab.planning.horizon`). Beside the
+    training return, which includes the random moves of exploring, it shows what the robot
+    has learned.
+    """
+
+    episodes: NDArray[np.int64]
+    returns: NDArray[np.float64]
+    chances: dict[str, NDArray[np.float64]]
+    """One array per :class:`~rewardlab.envs.mdp.Ending` label, as long as ``episodes``."""
+
+    @property
+    def success(self) -> NDArray[np.float64]:
+        """The chance of reaching the goal at each point."""
+        return self.chances[Ending.GOAL.label]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "episodes": self.episodes.tolist(),
+            "returns": self.returns.tolist(),
+            "chances": {label: values.tolist() for label, values in self.chances.items()},
         }
 
 
@@ -56,10 +94,11 @@ class TrainResult:
     lengths: NDArray[np.int64]
     epsilons: NDArray[np.float64]
     """The ε each episode used (0 for softmax)."""
-    successes: NDArray[np.bool_]
-    """Whether each training episode reached the goal."""
+    endings: NDArray[np.int8]
+    """How each training episode ended, an :class:`~rewardlab.envs.mdp.Ending` code."""
     explored: NDArray[np.int64]
-    """How many steps of each episode explored rather than exploited."""
+    """How many moves of each episode were random ones (exploring), including those that
+    happened to be a best move anyway."""
     mdp: TabularMDP | None = None
     """The environment's model, when it is known."""
     env_name: str = ""
@@ -70,34 +109,57 @@ class TrainResult:
     trace can be replayed from there; not part of :meth:`to_dict` or a run file."""
     world: Any = None
     """The rewardlab world trained on, when there was one (so a saved run can rebuild it)."""
+    greedy: GreedyCurve | None = None
+    """The greedy policy as the run learned (``None`` without a model, or on a model too
+    large to measure it; see :data:`~rewardlab.limits.GREEDY_CURVE_BUDGET`)."""
+    late_q: NDArray[np.float64] | None = None
+    """The Q-table at the start of the last tenth of training (:func:`late_count`), which
+    says whether the values have settled (:mod:`rewardlab.agents.diagnosis`)."""
+
+    @property
+    def successes(self) -> NDArray[np.bool_]:
+        """Whether each training episode reached the goal (a small goal is no success)."""
+        return np.asarray(self.endings == Ending.GOAL)
 
     def __repr__(self) -> str:
         where = f" on {self.env_name!r}" if self.env_name else ""
         verdict = "" if self.optimal is None else ", optimal" if self.optimal else ", not optimal"
+        shares = self.late_endings()
+        small = shares[Ending.SMALL_GOAL.label]
+        beside = f" (small goal {small:.0%})" if small else ""
         return (
             f"<TrainResult {self.algo}{where}: {len(self.returns)} episodes, seed {self.seed}, "
-            f"late success {self.late_success():.0%}{verdict}>"
+            f"late success {self.late_success():.0%}{beside}{verdict}>"
         )
+
+    def late_endings(self) -> dict[str, float]:
+        """How the last tenth of the training episodes ended: the share of each ending."""
+        return ending_shares(self.endings[-late_count(len(self.endings)) :])
 
     def late_success(self) -> float:
         """Share of the last tenth of the training episodes that reached the goal."""
-        late = self.successes[-max(1, len(self.successes) // 10) :]
-        return float(late.mean()) if late.size else 0.0
+        return self.late_endings()[Ending.GOAL.label]
+
+    @cached_property
+    def diagnosis(self) -> Diagnosis | None:
+        """Why its greedy policy is (not) the best one, with the figures (``None`` without a
+        model); see :mod:`rewardlab.agents.diagnosis`."""
+        from rewardlab.agents.diagnosis import diagnose
+
+        return diagnose(self)
 
     def verdicts(self) -> list[str]:
-        """What the run came to, in sentences: its greedy walk, optimality, late success."""
+        """What the run came to, in sentences: its greedy walk, the diagnosis, the endings of
+        its last training episodes."""
         lines = []
         if self.path is not None:
             lines.append(f"The greedy walk {self.path.verdict()}.")
-        if self.optimal is not None:
-            lines.append(
-                "Its policy is optimal: as good as value iteration's."
-                if self.optimal
-                else "Its policy is not optimal yet: value iteration's does better."
-            )
-        late = max(1, len(self.successes) // 10)
+        if self.diagnosis is not None:
+            lines.append(self.diagnosis.text)
+        late = late_count(len(self.endings))
         lines.append(
-            f"{self.late_success():.0%} of the last {late} training episodes reached the goal."
+            f"Of the last {late} training episodes (exploring as it trained), "
+            f"{endings_said(self.late_endings(), self.mdp)}."
         )
         return lines
 
@@ -115,11 +177,18 @@ class TrainResult:
             if grid is not None:
                 pictures.append(grid)
         window = window_for(len(self.returns))
+        greedy = (
+            (self.greedy.episodes.tolist(), self.greedy.returns.tolist()) if self.greedy else None
+        )
         pictures.append(
             curve_svg(
                 self.returns.tolist(),
                 moving_average(self.returns, window).tolist(),
-                label=f"return per episode and its {window}-episode moving average",
+                greedy=greedy,
+                label=(
+                    f"training return per episode and its {window}-episode moving average"
+                    + (", and the greedy policy's return" if greedy else "")
+                ),
             )
         )
         where = f" on {self.env_name}" if self.env_name else ""
@@ -150,19 +219,26 @@ class TrainResult:
         return greedy_rollout(self.mdp, self.q, rng=rng)
 
     @cached_property
-    def optimal(self) -> bool | None:
-        """Whether the greedy policy is as good as value iteration's (``None`` without a model)."""
-        if self.mdp is None:
-            return None
-        return greedy_is_optimal(self.mdp, self.q, self.config.gamma)
-
-    def policy_agreement(self) -> float | None:
-        """Share of decision states whose greedy action is among the optimal ones."""
+    def plan(self) -> PlanResult | None:
+        """Value iteration on the run's model with its γ: what it is judged against."""
         if self.mdp is None:
             return None
         from rewardlab.planning import value_iteration
 
-        best = value_iteration(self.mdp, gamma=self.config.gamma).optimal_actions()
+        return value_iteration(self.mdp, gamma=self.config.gamma)
+
+    @cached_property
+    def optimal(self) -> bool | None:
+        """Whether the greedy policy is as good as value iteration's (``None`` without a model)."""
+        if self.mdp is None or self.plan is None:
+            return None
+        return greedy_is_optimal(self.mdp, self.q, self.config.gamma, self.plan.v)
+
+    def policy_agreement(self) -> float | None:
+        """Share of decision states whose greedy action is among the optimal ones."""
+        if self.mdp is None or self.plan is None:
+            return None
+        best = self.plan.optimal_actions()
         states = np.flatnonzero(~self.mdp.terminal_mask)
         chosen = greedy_policy(self.q, self.mdp)[states]
         return float(best[states, chosen].mean())
@@ -229,12 +305,16 @@ class TrainResult:
             "lengths": self.lengths.tolist(),
             "epsilons": self.epsilons.tolist(),
             "successes": self.successes.tolist(),
+            "endings": [ENDINGS[code].label for code in self.endings.tolist()],
             "explored": self.explored.tolist(),
             "path": None,
             "rollout": None,
             "evaluation": None,
             "success_rate": None,
             "optimal": self.optimal,
+            "late": {"episodes": late_count(len(self.endings)), "endings": self.late_endings()},
+            "greedy": self.greedy.to_dict() if self.greedy is not None else None,
+            "diagnosis": self.diagnosis.to_dict() if self.diagnosis is not None else None,
             "trace": list(self.trace),
         }
         if self.mdp is not None and self.path is not None:
@@ -246,17 +326,24 @@ class TrainResult:
         return payload
 
 
-def greedy_is_optimal(mdp: TabularMDP, q: NDArray[np.float64], gamma: float) -> bool:
+def greedy_is_optimal(
+    mdp: TabularMDP,
+    q: NDArray[np.float64],
+    gamma: float,
+    optimal_v: NDArray[np.float64] | None = None,
+) -> bool:
     """Does acting greedily on ``q`` earn the optimal expected discounted return from the start?
 
     The greedy policy (first best action) is evaluated exactly and compared with value
-    iteration's value of the start. A policy whose values never settle (it loops forever
-    with γ = 1) is not optimal.
+    iteration's value of the start (``optimal_v`` when already known). A policy whose values
+    never settle (it loops forever with γ = 1) is not optimal.
     """
     from rewardlab.planning import policy_evaluation, value_iteration
     from rewardlab.planning.reach import can_end
 
-    optimum = float(mdp.start @ value_iteration(mdp, gamma=gamma).v)
+    if optimal_v is None:
+        optimal_v = value_iteration(mdp, gamma=gamma).v
+    optimum = float(mdp.start @ optimal_v)
     policy = greedy_policy(q, mdp)
     if gamma == 1.0 and not can_end(mdp, policy):
         # Undiscounted, a walk that never ends is worth ±∞ (or 0 if nothing is paid): no
@@ -289,10 +376,10 @@ def evaluate_greedy(
     ties = [np.flatnonzero(row).tolist() for row in best]
     cum = np.cumsum(mdp.prob, axis=2).tolist()
     reward, next_state = mdp.reward.tolist(), mdp.next_state.tolist()
-    terminated, goal = mdp.terminated.tolist(), mdp.goal.tolist()
+    terminated, ending = mdp.terminated.tolist(), mdp.endings.tolist()
     last_outcome = mdp.n_outcomes - 1
     draw, pick = rng.random, rng.integers
-    successes = 0
+    counts = [0] * len(ENDINGS)
     total_return = 0.0
     total_length = 0
     for _ in range(episodes):
@@ -305,10 +392,15 @@ def evaluate_greedy(
             k = min(bisect_right(cum[state][action], draw()), last_outcome)
             total_return += reward[state][action][k]
             if terminated[state][action][k]:
-                successes += bool(goal[state][action][k])
+                how = ending[state][action][k]
                 break
             state = next_state[state][action][k]
+        else:
+            how = Ending.TIME_LIMIT
+        counts[how] += 1
         total_length += length
+    shares = {e.label: counts[e] / episodes for e in ENDINGS}
     return Evaluation(
-        episodes, successes / episodes, total_return / episodes, total_length / episodes
+        episodes, shares[Ending.GOAL.label], total_return / episodes, total_length / episodes,
+        shares,
     )

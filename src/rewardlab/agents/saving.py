@@ -25,16 +25,23 @@ from typing import IO, Any
 
 import numpy as np
 from numpy.lib.npyio import NpzFile
+from numpy.typing import NDArray
 
 from rewardlab.agents.config import TDConfig
-from rewardlab.agents.result import TrainResult
-from rewardlab.envs.mdp import TabularMDP
+from rewardlab.agents.result import GreedyCurve, TrainResult
+from rewardlab.envs.mdp import ENDINGS, Ending, TabularMDP
 from rewardlab.errors import RewardLabError, RunFileError
-from rewardlab.limits import ORPHAN_SECONDS
+from rewardlab.limits import ORPHAN_SECONDS, step_cap
 
 FORMAT = "rewardlab-run"
-VERSION = 1
-ARRAYS = ("q", "returns", "lengths", "epsilons", "successes", "explored")
+VERSION = 2
+"""Version 2 keeps how each episode ended (``endings``), the greedy curve and the late
+Q-table; version 1 kept only whether each episode reached a goal (``successes``)."""
+READS = (1, 2)
+ARRAYS = ("q", "returns", "lengths", "epsilons", "endings", "explored")
+VERSION_1_ARRAYS = ("q", "returns", "lengths", "epsilons", "successes", "explored")
+GREEDY_ARRAYS = ("greedy_episodes", "greedy_returns", *(f"greedy_{e.label}" for e in ENDINGS))
+"""The greedy curve, when the run has one."""
 MODEL_ARRAYS = ("next_state", "prob", "reward", "terminated", "start", "terminal")
 """A run without a rewardlab world (a Gymnasium env's model) keeps these, prefixed ``mdp_``."""
 META_FIELDS = {"algo": str, "seed": int, "backend": str, "seconds": float, "config": dict}
@@ -144,6 +151,13 @@ def save_run(result: TrainResult, path: str | Path) -> Path:
         "trace": result.trace,
     }
     arrays = {name: np.asarray(getattr(result, name)) for name in ARRAYS}
+    if result.greedy is not None:
+        arrays["greedy_episodes"] = result.greedy.episodes
+        arrays["greedy_returns"] = result.greedy.returns
+        for ending in ENDINGS:
+            arrays[f"greedy_{ending.label}"] = result.greedy.chances[ending.label]
+    if result.late_q is not None:
+        arrays["late_q"] = result.late_q
     mdp = result.mdp
     if result.world is None and mdp is not None:
         for name in MODEL_ARRAYS:
@@ -178,7 +192,8 @@ def load_run(path: str | Path) -> TrainResult:
         if not isinstance(loaded, NpzFile):
             raise RunFileError(f"{name} is not a rewardlab run file (not an .npz archive)")
         with loaded as archive:
-            missing = [key for key in (*ARRAYS, "meta") if key not in archive.files]
+            needed = ARRAYS if "endings" in archive.files else VERSION_1_ARRAYS
+            missing = [key for key in (*needed, "meta") if key not in archive.files]
             if missing:
                 raise RunFileError(
                     f"{name} is not a rewardlab run file (missing {', '.join(missing)})"
@@ -217,14 +232,16 @@ _KINDS = {
     "returns": "fiu",
     "lengths": "iu",
     "epsilons": "fiu",
-    "successes": "biu",
     "explored": "biu",
 }
+_ENDING_KINDS = {"endings": "iu", "successes": "biu"}
+"""Version 2 keeps ``endings``, version 1 ``successes``: whichever the file has."""
 """The numeric kinds each array may hold (``f`` float, ``i``/``u`` integer, ``b`` bool)."""
 
 
 def _check_arrays(arrays: dict[str, Any], name: str) -> None:
-    for key, kinds in _KINDS.items():
+    kinds_of = {**_KINDS, **{k: v for k, v in _ENDING_KINDS.items() if k in arrays}}
+    for key, kinds in kinds_of.items():
         array = arrays[key]
         ndim = 2 if key == "q" else 1
         if array.dtype.kind not in kinds or array.ndim != ndim:
@@ -246,9 +263,17 @@ def _result(meta: dict[str, Any], arrays: dict[str, Any], name: str) -> TrainRes
             f"run file {name} is damaged: its Q-table has shape {q.shape} but its world has "
             f"{mdp.n_states} states and {mdp.n_actions} actions"
         )
-    curves = {key: arrays[key] for key in ARRAYS if key != "q"}
+    ending_key = "endings" if "endings" in arrays else "successes"
+    curves = {key: arrays[key] for key in (*_KINDS, ending_key) if key != "q"}
     if any(curve.shape != (config.episodes,) for curve in curves.values()):
         raise RunFileError(f"run file {name} is damaged: its curves are not one per episode")
+    lengths = curves["lengths"].astype(np.int64)
+    if ending_key == "endings":
+        endings = curves["endings"].astype(np.int8)
+        if endings.size and not ((endings >= 0) & (endings < len(ENDINGS))).all():
+            raise RunFileError(f"run file {name} is damaged: an episode's ending is no ending")
+    else:
+        endings = _version_1_endings(curves["successes"].astype(np.bool_), lengths, mdp, config)
     trace = meta.get("trace", [])
     if not isinstance(trace, list) or not all(isinstance(step, dict) for step in trace):
         raise RunFileError(f"run file {name} is damaged: its trace is not a list of steps")
@@ -260,24 +285,76 @@ def _result(meta: dict[str, Any], arrays: dict[str, Any], name: str) -> TrainRes
         seconds=float(meta["seconds"]),
         q=q,
         returns=curves["returns"].astype(np.float64),
-        lengths=curves["lengths"].astype(np.int64),
+        lengths=lengths,
         epsilons=curves["epsilons"].astype(np.float64),
-        successes=curves["successes"].astype(np.bool_),
+        endings=endings,
         explored=curves["explored"].astype(np.int64),
         mdp=mdp,
         env_name=str(meta.get("env_name", "")),
         trace=trace,
         world=world,
+        greedy=_greedy_curve(arrays, name),
+        late_q=_late_q(arrays, q.shape, name),
     )
+
+
+def _version_1_endings(
+    successes: NDArray[np.bool_],
+    lengths: NDArray[np.int64],
+    mdp: TabularMDP | None,
+    config: TDConfig,
+) -> NDArray[np.int8]:
+    """How the episodes of a version 1 file ended, which kept only its successes: the goal
+    where it succeeded; the time limit where the episode ran to the step cap; otherwise the
+    model's one other way to end (danger where it has several, or none is known)."""
+    cap = step_cap(config.max_steps, mdp.max_steps if mdp is not None else None)
+    present = mdp.endings_present() if mdp is not None else set()
+    others = sorted(present - {Ending.GOAL, Ending.TIME_LIMIT})
+    other = others[0] if len(others) == 1 else Ending.DANGER
+    endings = np.where(lengths >= cap, Ending.TIME_LIMIT, other).astype(np.int8)
+    endings[successes] = Ending.GOAL
+    return endings
+
+
+def _greedy_curve(arrays: dict[str, Any], name: str) -> GreedyCurve | None:
+    if not all(key in arrays for key in GREEDY_ARRAYS):
+        return None
+    episodes = arrays["greedy_episodes"]
+    curves = {key: arrays[key] for key in GREEDY_ARRAYS[1:]}
+    if (
+        episodes.ndim != 1
+        or episodes.dtype.kind not in "iu"
+        or any(c.shape != episodes.shape or c.dtype.kind != "f" for c in curves.values())
+        or not all(np.isfinite(c).all() for c in curves.values())
+    ):
+        raise RunFileError(
+            f"run file {name} is damaged: its greedy curve is not one number a point"
+        )
+    return GreedyCurve(
+        episodes=episodes.astype(np.int64),
+        returns=curves["greedy_returns"].astype(np.float64),
+        chances={e.label: curves[f"greedy_{e.label}"].astype(np.float64) for e in ENDINGS},
+    )
+
+
+def _late_q(
+    arrays: dict[str, Any], shape: tuple[int, ...], name: str
+) -> NDArray[np.float64] | None:
+    if "late_q" not in arrays:
+        return None
+    late = arrays["late_q"]
+    if late.shape != shape or late.dtype.kind not in "fiu" or not np.isfinite(late).all():
+        raise RunFileError(f"run file {name} is damaged: its late Q-table does not fit its Q-table")
+    return np.asarray(late, dtype=np.float64)
 
 
 def _check_meta(meta: Any, name: str) -> None:
     if not isinstance(meta, dict) or meta.get("format") != FORMAT:
         raise RunFileError(f"{name} is not a rewardlab run file")
-    if meta.get("version") != VERSION:
+    if meta.get("version") not in READS:
         raise RunFileError(
             f"{name} is a version {meta.get('version')!r} run file; this rewardlab reads "
-            f"version {VERSION}"
+            f"versions {' and '.join(map(str, READS))}"
         )
     for key, kind in META_FIELDS.items():
         value = meta.get(key)
@@ -321,18 +398,21 @@ def curves_csv(result: TrainResult) -> str:
     """The per-episode curves as CSV."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["episode", "return", "length", "epsilon", "success", "explored"])
+    writer.writerow(["episode", "return", "length", "epsilon", "success", "ending", "explored"])
     rows = zip(
         result.returns,
         result.lengths,
         result.epsilons,
-        result.successes,
+        result.endings,
         result.explored,
         strict=True,
     )
-    for episode, (ret, length, eps, success, explored) in enumerate(rows):
+    for episode, (ret, length, eps, ending, explored) in enumerate(rows):
+        how = Ending(int(ending))
+        success = int(how is Ending.GOAL)
         writer.writerow(
-            [episode, repr(float(ret)), int(length), repr(float(eps)), int(success), int(explored)]
+            [episode, repr(float(ret)), int(length), repr(float(eps)), success, how.label,
+             int(explored)]
         )
     return buffer.getvalue()
 

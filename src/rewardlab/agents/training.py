@@ -54,7 +54,7 @@ def train(
         backend: ``auto`` (by job size), ``python`` or ``numba``.
         trace: record the first ``trace`` single updates with their arithmetic.
         trace_from: start recording them at this episode (0-based) instead of the first;
-            the result's ``trace_q`` is the Q-table just before them. TD learners only.
+            the result's ``trace_q`` is the Q-table just before them.
         progress: called as ``progress(episodes_done, episodes)`` during training (for
             progress bars); the result is the same with or without it.
         watch: called about a hundred times during training with a
@@ -110,7 +110,15 @@ def train(
     if chosen.kernel is None:
         from rewardlab.agents.monte_carlo import monte_carlo
 
-        result = monte_carlo(mdp, config, seed=seed, backend=backend, progress=progress)
+        result = monte_carlo(
+            mdp,
+            config,
+            seed=seed,
+            backend=backend,
+            trace=trace,
+            trace_from=trace_from,
+            progress=progress,
+        )
     else:
         from rewardlab.agents.runner import run_td
 

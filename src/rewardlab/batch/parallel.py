@@ -27,6 +27,7 @@ from rewardlab.agents.result import TrainResult
 from rewardlab.agents.runner import pick_backend
 from rewardlab.checks import whole
 from rewardlab.engine import numba_td_kernel
+from rewardlab.envs.mdp import ENDINGS, Ending
 from rewardlab.errors import ConfigError
 
 MAX_SEEDS = 100_000
@@ -119,7 +120,8 @@ class ManyResult:
         It starts with the fields its runs share from :meth:`TrainResult.header`.
         """
         first = self.results[0]
-        success = np.stack([r.successes for r in self.results]).mean(axis=0)
+        endings = np.stack([r.endings for r in self.results])
+        success = (endings == Ending.GOAL).mean(axis=0)
         optimal = [r.optimal for r in self.results]
         shared = first.header()
         return {
@@ -133,6 +135,9 @@ class ManyResult:
             "mean_returns": self.mean_returns.tolist(),
             "std_returns": self.std_returns.tolist(),
             "success_rate_per_episode": success.tolist(),
+            "ending_rates_per_episode": {
+                ending.label: (endings == ending).mean(axis=0).tolist() for ending in ENDINGS
+            },
             "final_mean_return": float(self.mean_returns[-1]),
             "optimal_share": None
             if None in optimal
@@ -197,7 +202,7 @@ def train_many(
     return ManyResult(results, time.perf_counter() - started, count)
 
 
-CURVES = {"returns": np.float64, "lengths": np.int64, "successes": np.bool_, "explored": np.int64}
+CURVES = {"returns": np.float64, "lengths": np.int64, "endings": np.int8, "explored": np.int64}
 """The per-episode arrays a worker writes straight into memory shared with the parent."""
 _NO_EPISODES = np.zeros(0)
 

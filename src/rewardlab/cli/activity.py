@@ -119,10 +119,11 @@ def table_values(
 
 def default_note(report: Any, map_name: str) -> str:
     """Activity 1 with nothing given: say whose table was checked, and how to give yours."""
+    from rewardlab.envs.numbers import reward
     from rewardlab.envs.rewards import Rewards
 
     rewards = report.details["rewards"]
-    values = ", ".join(f"{name} {rewards[name]:+g}" for name in report.details["events"])
+    values = ", ".join(f"{name} {reward(rewards[name])}" for name in report.details["events"])
     whose = (
         "the chapter's default table"
         if rewards == Rewards().as_dict()
@@ -138,6 +139,8 @@ def reward_table_view(report: Any, sources: dict[str, str]) -> Any:
     """The reward table the robot was judged under, with where each value came from."""
     from rich.table import Table
 
+    from rewardlab.envs.numbers import reward
+
     rewards = report.details["rewards"]
     shown = [*report.details["events"], *(n for n in sources if n not in report.details["events"])]
     table = Table(title="Your reward table")
@@ -146,7 +149,7 @@ def reward_table_view(report: Any, sources: dict[str, str]) -> Any:
     table.add_column("reward", justify="right")
     table.add_column("from")
     for name in shown:
-        table.add_row(name, EVENT_WHEN[name], f"{rewards[name]:+g}", sources.get(name, "default"))
+        table.add_row(name, EVENT_WHEN[name], reward(rewards[name]), sources.get(name, "default"))
     return table
 
 

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from rewardlab.cli._common import JsonFlag, console, print_json, print_listing
 from rewardlab.cli.plot import check_folder
+
+if TYPE_CHECKING:
+    from rewardlab.lessons.experiments.stats import Interval
 
 EXPERIMENT_NAMES = (
     "reward-per-move",
@@ -48,6 +50,7 @@ def experiment(
     """Run an experiment over several seeds: numbers, a figure and a two-line conclusion."""
     from rewardlab.lessons.experiments import EXPERIMENTS
     from rewardlab.lessons.experiments import experiment as find
+    from rewardlab.lessons.experiments.stats import LEVEL
 
     if name is None:
         listing = [
@@ -72,19 +75,24 @@ def experiment(
     from rich.table import Table
 
     screen = console()
-    table = Table(title=f"{result.title}  ({len(result.seeds)} seeds)")
+    table = Table(
+        title=f"{result.title}\n({len(result.seeds)} seeds; in brackets the {LEVEL} over them)"
+    )
     table.add_column("setting")
     measures = list(result.arms[0].per_seed)
     for measure in measures:
         table.add_column(measure.replace("_", " "), justify="right")
     for arm in result.arms:
-        table.add_row(arm.label, *(_number(arm.mean(m)) for m in measures))
+        table.add_row(arm.label, *(_figure(arm.interval(m)) for m in measures))
     screen.print(table)
     screen.print(result.conclusion, markup=False, soft_wrap=True)
     if figure_path is not None:
         screen.print(f"figure: {figure_path}", markup=False)
 
 
-def _number(value: float) -> str:
-    """A measure's mean for the table; "—" where it applies to no seed."""
-    return "—" if math.isnan(value) else f"{value:.3g}"
+def _figure(interval: Interval) -> str:
+    """A measure over the seeds for the table, its interval in brackets; "—" where it
+    applies to no seed."""
+    from rewardlab.lessons.experiments.stats import said
+
+    return "—" if interval.n == 0 else said(interval, named=False)

@@ -37,6 +37,7 @@ def maps(as_json: JsonFlag = False) -> None:
 
 def show(map_name: MapOption = "chapter", as_json: JsonFlag = False) -> None:
     """Draw a map with its reward table."""
+    from rewardlab.envs.layout import SMALL_GOAL
     from rewardlab.envs.maps import load_map
     from rewardlab.envs.render import LEGEND
 
@@ -53,8 +54,14 @@ def show(map_name: MapOption = "chapter", as_json: JsonFlag = False) -> None:
     out.print(f"[bold]{world.name}[/]  {world.shape[0]} × {world.shape[1]}")
     out.print(world.render())
     out.print(LEGEND)
-    shown = ("goal", "step", "wall", "danger")
-    out.print("rewards: " + "  ".join(f"{k} {rewards[k]:+g}" for k in shown))
+    # Each reward the map can pay: the small goal's only where the map has one.
+    shown = ("goal", "small_goal", "step", "wall", "danger")
+    has = {"small_goal": any(SMALL_GOAL in row for row in world.rows())}
+    paid = [k for k in shown if has.get(k, True)]
+    out.print(
+        "rewards: " + "  ".join(f"{k.replace('_', ' ')} {rewards[k]:+g}" for k in paid),
+        markup=False,
+    )
     rules = world.rules()
     if rules:  # the line has no rules, and its picture stays the chapter's
         shown_rules = {**rules, "max steps": world.max_steps}
@@ -76,6 +83,7 @@ def solve(
 ) -> None:
     """Solve MAP exactly and show the optimal values and policy."""
     from rewardlab.cli.grids import value_table
+    from rewardlab.envs.display import ties_of
     from rewardlab.envs.maps import load_map
     from rewardlab.errors import ConfigError
     from rewardlab.planning import policy_iteration, value_iteration
@@ -90,6 +98,12 @@ def solve(
         return
     out = console()
     title = f"{world.name}: optimal values and policy (γ = {gamma:g}, {plan.iterations} sweeps)"
-    out.print(value_table(world, plan.v, plan.policy_list(), title))
+    out.print(value_table(world, plan.v, ties_of(plan.mdp, plan.optimal_actions()), title))
     start = world.start_state
     out.print(f"value of the start state: [bold]{plan.v[start]:.4f}[/]")
+    tied = sum(len(moves) > 1 for moves in ties_of(plan.mdp, plan.optimal_actions()))
+    if tied:
+        out.print(
+            f"{tied} cell{'s have' if tied != 1 else ' has'} several arrows: there the best "
+            "moves tie (equally good)"
+        )

@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
 from rewardlab.cli._common import GammaOption, JsonFlag, MapOption, SeedOption, console, print_json
-
-RANDOM_WALKS = 100
-"""Random episodes averaged for the comparison, so one lucky walk does not decide it."""
 
 
 def path(
@@ -19,23 +16,30 @@ def path(
     seed: SeedOption = 0,
     as_json: JsonFlag = False,
 ) -> None:
-    """Learn MAP with Q-learning; print the route step by step; compare with chance and optimum."""
+    """Learn MAP with Q-learning; print the route step by step; compare with a random walk
+    and the optimum."""
+    import numpy as np
+
     from rewardlab.agents.training import train
     from rewardlab.envs.maps import load_map
+    from rewardlab.envs.mdp import Event, endings_said
+    from rewardlab.limits import step_cap
     from rewardlab.planning import greedy_rollout, value_iteration
+    from rewardlab.planning.horizon import greedy_outcomes
 
     world = load_map(map_name)
     mdp = world.mdp()
     learned = train(world, episodes=episodes, gamma=gamma, seed=seed)
     walk = learned.path
     best = greedy_rollout(mdp, value_iteration(world, gamma=gamma).q, exact=True)
-    # With ε = 1 every move is random whatever Q holds: training episodes are random walks.
-    chance = train(world, episodes=RANDOM_WALKS, epsilon=1.0, gamma=gamma, seed=seed)
-    random_walk = {
-        "episodes": RANDOM_WALKS,
-        "mean_return": float(chance.returns.mean()),
-        "mean_steps": float(chance.lengths.mean()),
-        "success_rate": float(chance.successes.mean()),
+    # Every move tied for best is a random walk: its outcome, computed exactly.
+    cap = step_cap(None, mdp.max_steps)
+    (chance,) = greedy_outcomes(mdp, [np.zeros((mdp.n_states, mdp.n_actions))], cap)
+    random_walk: dict[str, Any] = {
+        "mean_return": chance.expected_return,
+        "mean_steps": chance.expected_steps,
+        "success_rate": chance.success,
+        "endings": chance.chances,
     }
     assert walk is not None  # a rewardlab world always has a model
     names = mdp.action_names
@@ -49,30 +53,34 @@ def path(
                 "random_walk": random_walk,
                 "optimum": best.to_dict(),
                 "optimal": learned.optimal,
+                "diagnosis": learned.diagnosis.to_dict() if learned.diagnosis else None,
             }
         )
         return
     from rich.table import Table
 
     screen = console()
-    cols = world.shape[1]
-    table = Table(title=f"Robot Path Learner on {world.name}: the learned route")
-    for column in ("step", "from", "action", "to", "what happened", "reward", "total"):
+    table = Table(
+        title=(
+            f"Robot Path Learner on {world.name}: learned route from {mdp.place(walk.states[0])}"
+        )
+    )
+    for column in ("step", "move", "to", "what happened", "reward", "total"):
         table.add_column(
-            column, justify="right" if column in ("step", "reward", "total") else "left"
+            column,
+            justify="right" if column in ("step", "reward", "total") else "left",
+            no_wrap=column in ("to", "what happened"),
         )
     total = 0.0
-    for step, (state, action, reward, event) in enumerate(
-        zip(walk.states, walk.actions, walk.rewards, walk.events, strict=False), start=1
+    for step, (action, reward, event) in enumerate(
+        zip(walk.actions, walk.rewards, walk.events, strict=True), start=1
     ):
         total += reward
-        after = walk.states[step]
         table.add_row(
             str(step),
-            f"({state // cols}, {state % cols})",
             names[action],
-            f"({after // cols}, {after % cols})",
-            event,
+            mdp.place(walk.states[step]),
+            Event[event.upper()].message if event else "",
             f"{reward:+g}",
             f"{total:+g}",
         )
@@ -80,16 +88,11 @@ def path(
     screen.print(world.render(walk.states[-1]), markup=False, end="")
     screen.print(f"learned ({episodes} episodes): {walk.verdict()}", markup=False)
     screen.print(
-        f"random walk ({RANDOM_WALKS} episodes): mean total reward "
-        f"{random_walk['mean_return']:+.1f}, {random_walk['mean_steps']:.1f} steps, "
-        "reaches the goal in "
-        f"{100 * random_walk['success_rate']:.0f}% of episodes",
+        f"random walk (every move random, computed exactly): mean total reward "
+        f"{random_walk['mean_return']:+.1f}, {random_walk['mean_steps']:.1f} moves; "
+        f"{endings_said(random_walk['endings'], mdp)}",
         markup=False,
     )
     screen.print(f"optimum (value iteration): {best.verdict()}", markup=False)
-    screen.print(
-        "the learned route is optimal"
-        if learned.optimal
-        else "the learned route is not optimal yet: train longer (--episodes)",
-        markup=False,
-    )
+    if learned.diagnosis is not None:
+        screen.print(learned.diagnosis.text, markup=False)

@@ -270,7 +270,9 @@ def train_with_progress_bar(env: Any, settings: dict[str, Any]) -> Any:
 
 def show_result(result: Any) -> None:
     """Print a run the way a learner reads it: Q-table, policy on the grid, path, verdict."""
+    from rewardlab.agents.curves import late_count
     from rewardlab.cli.grids import policy_grid, q_table
+    from rewardlab.envs.mdp import endings_said
 
     out = console()
     out.print(
@@ -278,28 +280,32 @@ def show_result(result: Any) -> None:
         f"{len(result.returns)} episodes, {result.steps:,} steps in {result.seconds:.3f} s "
         f"({result.backend} backend)"
     )
-    tail = max(1, len(result.returns) // 10)
+    tail = late_count(len(result.returns))
     out.print(
-        f"mean return of the last {tail} episodes: {result.returns[-tail:].mean():+.2f}; "
-        f"goal reached in {result.successes.mean():.0%} of training episodes"
+        f"last {tail} training episodes (exploring): mean return "
+        f"{result.returns[-tail:].mean():+.2f}; {endings_said(result.late_endings(), result.mdp)}",
+        markup=False,
     )
     if result.mdp is None:
         out.print("(this env has no known model: no path or optimality check)")
         return
     out.print(q_table(result.mdp, result.q, limit=MAX_Q_ROWS))
-    grid = policy_grid(result.mdp, result.policy)
+    grid = policy_grid(result.mdp, result.best_actions())
     if grid:
-        out.print("[bold]Greedy policy[/]")
+        out.print("[bold]Greedy policy[/] (↘ and the like: moves tied for best; ✛: three or more)")
         out.print(grid, markup=False)
     path = result.path
     labels = result.mdp.action_names
     steps = [f"{labels[a]} ({r:+g})" for a, r in zip(path.actions, path.rewards, strict=True)]
     out.print("[bold]Learned path[/]: " + (" → ".join(steps) if steps else "(none)"))
     evaluation = result.evaluate(100)
-    verdict = "optimal" if result.optimal else "not optimal"
     out.print(
-        f"[bold]Verdict[/]: {path.verdict()}; the greedy policy is [bold]{verdict}[/] "
-        f"from the start (checked against value iteration, γ = {result.config.gamma:g}) and "
-        f"picks an optimal action in {result.policy_agreement():.0%} of states; success rate "
-        f"{evaluation.success_rate:.0%} over 100 greedy episodes."
+        f"[bold]Verdict[/]: the greedy walk {path.verdict()}; over 100 greedy test episodes "
+        f"(no exploring) {endings_said(evaluation.endings, result.mdp)}."
+    )
+    if result.diagnosis is not None:
+        out.print(f"[bold]Why[/]: {result.diagnosis.text}")
+    out.print(
+        f"It picks an optimal move in {result.policy_agreement():.0%} of the cells where it "
+        f"decides (checked against value iteration, γ = {result.config.gamma:g})."
     )

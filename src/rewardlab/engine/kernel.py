@@ -42,8 +42,9 @@ class WorldArrays(NamedTuple):
     """Cumulative outcome probabilities per (s, a): an outcome is drawn by one uniform."""
     reward: Any
     terminated: Any
-    goal: Any
-    """Whether each outcome ends the episode at a goal (``TabularMDP.goal``)."""
+    ending: Any
+    """How each outcome ends the episode, an ``Ending`` code (``TabularMDP.endings``; 0: it
+    goes on)."""
     n_states: int
     n_actions: int
     n_outcomes: int
@@ -78,8 +79,11 @@ class RunArrays(NamedTuple):
     q: Any
     returns: Any
     lengths: Any
-    successes: Any
+    endings: Any
+    """How each episode ended, an ``Ending`` code (0: the time limit cut it off)."""
     explored: Any
+    """How many of each episode's moves were random ones (the ε coin said explore; for
+    softmax, a move that is not a best one)."""
     trace_ints: Any
     """:data:`TRACE_INTS` integers per recorded update."""
     trace_floats: Any
@@ -93,8 +97,18 @@ SARSA = 1
 EXPECTED_SARSA = 2
 DOUBLE_Q = 3
 
-TRACE_INTS = 8
-"""Per recorded update: episode, step, state, action, next_state, terminated, explored, k."""
+TRACE_INTS = 11
+"""Per recorded update: episode, step, state, action, next_state, terminated, choice (see
+:data:`GREEDY`), k, the next action its future valued (SARSA's move, Double Q's best; −1),
+that next action's choice, and the table it updated (Double Q: 0 for A, 1 for B)."""
+
+GREEDY = 0
+"""The move was a best one, chosen greedily (ties broken at random)."""
+RANDOM = 1
+"""The move was random (the ε coin said explore) and not a best one; for softmax, any move
+that is not a best one."""
+RANDOM_BEST = 2
+"""The move was random, and it happened to be a best one anyway."""
 TRACE_FLOATS = 5
 """Per recorded update: reward, old_q, future, target, new_q."""
 
@@ -154,9 +168,10 @@ def pick_action(
     buf: Any,
     at: int,
 ) -> tuple[int, int, int]:
-    """Behaviour policy: ε-greedy (or softmax). Returns ``(action, explored, at)``.
+    """Behaviour policy: ε-greedy (or softmax). Returns ``(action, choice, at)``.
 
-    ``explored`` is 1 when the action was not a greedy one.
+    ``choice`` is :data:`GREEDY`, :data:`RANDOM` or :data:`RANDOM_BEST` (a random move that
+    happened to be a best one). Nothing more is drawn to tell them apart.
     """
     if softmax:
         top = best_value(q, base, n_actions)
@@ -172,18 +187,18 @@ def pick_action(
             if u < acc:
                 action = a
                 break
-        explored = 1 if q[base + action] < top else 0
+        choice = RANDOM if q[base + action] < top else GREEDY
     else:
         u = buf[at]
         at += 1
         if u < epsilon:
             action = int(buf[at] * n_actions)
             at += 1
-            explored = 1
+            choice = RANDOM if q[base + action] < best_value(q, base, n_actions) else RANDOM_BEST
         else:
             action, at = pick_greedy(q, base, n_actions, buf, at)
-            explored = 0
-    return action, explored, at
+            choice = GREEDY
+    return action, choice, at
 
 
 def best_value(q: Any, base: int, n_actions: int) -> float:
@@ -259,7 +274,7 @@ def td_update(
     gamma: float,
     buf: Any,
     at: int,
-) -> tuple[float, float, float, float, int, int, int]:
+) -> tuple[float, float, float, float, int, int, int, int, int]:
     """One TD update of ``Q(s, a)`` (``index = s * n_actions + a``) after reward ``r``.
 
     ``Q(s,a) ← Q(s,a) + α [r + γ·future − Q(s,a)]``; only ``future`` differs between
@@ -269,11 +284,15 @@ def td_update(
     updates one of its two tables, picked by a fair coin). After a terminal step there is
     no future. ``next_base`` is ``s' * n_actions``.
 
-    Returns ``(old_q, future, target, new_q, next_action, next_explored, at)``;
-    ``next_action`` is SARSA's chosen next action, −1 for the others.
+    Returns ``(old_q, future, target, new_q, next_action, next_choice, valued, table, at)``;
+    ``next_action`` is SARSA's chosen next action (−1 for the others) and ``next_choice``
+    how it was chosen; ``valued`` the next action whose value is the future (SARSA's, or
+    Double Q's best in the updated table; −1 for the others) and ``table`` the table
+    updated (Double Q: 0 for A, 1 for B).
     """
     next_action = -1
-    next_explored = 0
+    next_choice = GREEDY
+    valued = -1
     table = 0
     if algo == DOUBLE_Q:
         if buf[at] >= 0.5:
@@ -284,23 +303,24 @@ def td_update(
     elif algo == Q_LEARNING:
         future = best_value(q, next_base, n_actions)
     elif algo == SARSA:
-        next_action, next_explored, at = pick_action(
+        next_action, next_choice, at = pick_action(
             q, next_base, n_actions, epsilon, softmax, temperature, buf, at
         )
+        valued = next_action
         future = q[next_base + next_action]
     elif algo == EXPECTED_SARSA:
         future = expected_value(q, next_base, n_actions, epsilon, softmax, temperature)
     else:
         # Double Q: this table picks the best next action, the other one values it.
-        best_next, at = pick_greedy(q, table + next_base, n_actions, buf, at)
-        future = q[n_pairs - table + next_base + best_next]
+        valued, at = pick_greedy(q, table + next_base, n_actions, buf, at)
+        future = q[n_pairs - table + next_base + valued]
     target = r + gamma * future  # future is 0.0 after a terminal step, so this is r
     old = q[table + index]
     new = old + alpha * (target - old)
     q[table + index] = new
     if algo == DOUBLE_Q:
         q[2 * n_pairs + index] = q[index] + q[n_pairs + index]
-    return old, future, target, new, next_action, next_explored, at
+    return old, future, target, new, next_action, next_choice, valued, table // n_pairs, at
 
 
 def td_kernel(
@@ -318,7 +338,7 @@ def td_kernel(
     Each step: the behaviour policy picks an action (:func:`pick_action`), the model
     draws its outcome (:func:`draw_outcome`) and :func:`td_update` moves ``Q(s, a)``
     toward the learner's target. Per-episode results go to ``run.returns``, ``lengths``,
-    ``successes`` (the episode ended at a goal) and ``explored``; updates are recorded
+    ``endings`` (how the episode ended) and ``explored``; updates are recorded
     in ``run.trace_ints``/``trace_floats`` while there is room, after the ``recorded``
     already there. Returns the new ``recorded`` and the position ``at`` in the random
     block, so a long run can be done in chunks that add up to exactly the same run.
@@ -328,7 +348,7 @@ def td_kernel(
         cum_prob,
         reward,
         terminated,
-        goal,
+        ending,
         n_states,
         n_actions,
         n_outcomes,
@@ -336,7 +356,7 @@ def td_kernel(
         start_cum,
     ) = world
     algo, epsilons, softmax, temperature, alpha, gamma, max_steps = learner
-    q, returns, lengths, successes, explored, trace_ints, trace_floats, buf = run
+    q, returns, lengths, endings, explored, trace_ints, trace_floats, buf = run
     n_pairs = n_states * n_actions
     low = len(buf) - DRAWS_PER_STEP
     trace_capacity = len(trace_ints) // TRACE_INTS
@@ -347,16 +367,16 @@ def td_kernel(
             at = top_up(buf, at, rng)
         state, at = draw_start(start_state, start_cum, n_states, buf, at)
         action = -1
-        was_explored = 0
+        choice = GREEDY
         total = 0.0
         steps = 0
-        success = False
+        how = 0
         explored_steps = 0
         while steps < max_steps:
             if at > low:
                 at = top_up(buf, at, rng)
             if action < 0:
-                action, was_explored, at = pick_action(
+                action, choice, at = pick_action(
                     q,
                     behaviour + state * n_actions,
                     n_actions,
@@ -366,7 +386,8 @@ def td_kernel(
                     buf,
                     at,
                 )
-            explored_steps += was_explored
+            if choice != GREEDY:
+                explored_steps += 1
             index = state * n_actions + action
             outcome = index * n_outcomes
             k = 0
@@ -378,7 +399,7 @@ def td_kernel(
             ended = terminated[outcome + k]
             total += r
             steps += 1
-            old, future, target, new, next_action, next_explored, at = td_update(
+            old, future, target, new, next_action, next_choice, valued, table, at = td_update(
                 algo,
                 q,
                 n_pairs,
@@ -403,8 +424,11 @@ def td_kernel(
                 trace_ints[at_int + 3] = action
                 trace_ints[at_int + 4] = following
                 trace_ints[at_int + 5] = 1 if ended else 0
-                trace_ints[at_int + 6] = was_explored
+                trace_ints[at_int + 6] = choice
                 trace_ints[at_int + 7] = k
+                trace_ints[at_int + 8] = valued
+                trace_ints[at_int + 9] = next_choice
+                trace_ints[at_int + 10] = table
                 at_float = recorded * TRACE_FLOATS
                 trace_floats[at_float] = r
                 trace_floats[at_float + 1] = old
@@ -413,13 +437,13 @@ def td_kernel(
                 trace_floats[at_float + 4] = new
                 recorded += 1
             if ended:
-                success = goal[outcome + k]
+                how = ending[outcome + k]
                 break
             state = following
             action = next_action
-            was_explored = next_explored
+            choice = next_choice
         returns[episode] = total
         lengths[episode] = steps
-        successes[episode] = success
+        endings[episode] = how
         explored[episode] = explored_steps
     return recorded, at

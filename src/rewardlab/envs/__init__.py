@@ -13,13 +13,14 @@ from rewardlab.envs.maps import (
     map_summary,
     world_from_spec,
 )
-from rewardlab.envs.mdp import Event, TabularMDP, mdp_from_transitions
+from rewardlab.envs.mdp import Ending, Event, TabularMDP, mdp_from_transitions
 from rewardlab.envs.rewards import DangerMode, Rewards, Shaping
 
 __all__ = [
     "BUILTIN_MAPS",
     "Action",
     "DangerMode",
+    "Ending",
     "Event",
     "GridWorld",
     "Layout",

@@ -75,3 +75,24 @@ def arrow_of(name: str) -> str | None:
     """
     move = move_of(name)
     return move.arrow if move is not None else ACTION_LETTERS.get(name.lower())
+
+
+_TIED = {
+    frozenset({Action.UP, Action.DOWN}): "↕",
+    frozenset({Action.LEFT, Action.RIGHT}): "↔",
+    frozenset({Action.UP, Action.RIGHT}): "↗",
+    frozenset({Action.RIGHT, Action.DOWN}): "↘",
+    frozenset({Action.DOWN, Action.LEFT}): "↙",
+    frozenset({Action.LEFT, Action.UP}): "↖",
+}
+SEVERAL_TIED = "✛"
+"""Drawn where three or more moves tie for best (or two that make no corner)."""
+
+
+def tied_arrow(names: list[str]) -> str:
+    """One glyph for the moves called ``names``, all tied for best: the move's arrow for one
+    (a letter for Taxi's ``P`` and ``D``), ``↘`` for down and right, ``✛`` for more."""
+    if len(names) == 1:
+        return arrow_of(names[0]) or names[0][:1].upper()
+    moves = frozenset(move_of(name) for name in names)
+    return _TIED.get(moves, SEVERAL_TIED)  # type: ignore[arg-type]

@@ -14,8 +14,9 @@ import numpy as np
 from rewardlab.envs.actions import move_of
 from rewardlab.envs.layout import DANGER, GOAL, START, WALL
 from rewardlab.envs.mdp import TabularMDP
+from rewardlab.envs.numbers import minus
 from rewardlab.envs.rewards import Rewards
-from rewardlab.envs.svg import figure, grid_svg, minus
+from rewardlab.envs.svg import figure, grid_svg
 
 
 class Pictured(Protocol):

@@ -13,7 +13,15 @@ from typing import Any
 
 from rewardlab.envs.gym_adapter import TabularEnv
 from rewardlab.envs.maps import World
-from rewardlab.envs.mdp import Event, describe
+from rewardlab.envs.mdp import Ending, Event, describe
+
+ENDING_SENTENCES = {
+    Ending.GOAL: "Goal reached!",
+    Ending.SMALL_GOAL: "Small goal reached: the episode is over, but the goal pays more.",
+    Ending.DANGER: "The episode ended in danger.",
+    Ending.TIME_LIMIT: "Time is up.",
+}
+"""What the player is told when an episode ends, by how it ended."""
 
 
 @dataclass
@@ -26,11 +34,17 @@ class Episode:
     events: list[str] = field(default_factory=list)
     messages: list[str] = field(default_factory=list)
     over: bool = False
-    reached_goal: bool = False
+    ending: Ending | None = None
+    """How the episode ended, once it is over."""
 
     @property
     def total(self) -> float:
         return float(sum(self.rewards))
+
+    @property
+    def reached_goal(self) -> bool:
+        """Whether the episode ended at the goal (the small goal is no success)."""
+        return self.ending is Ending.GOAL
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -39,6 +53,7 @@ class Episode:
             "rewards": self.rewards,
             "total_reward": self.total,
             "steps": len(self.moves),
+            "ending": self.ending.label if self.ending is not None else None,
             "reached_goal": self.reached_goal,
         }
 
@@ -76,7 +91,8 @@ class Drive:
         self.message = "New episode: the robot is back at the start."
 
     def move(self, name: str) -> bool:
-        """Try the move ``name`` (``up``, ``right``, …); whether the robot moved."""
+        """Try the move ``name`` (``up``, ``right``, …); whether a step was taken (a bump
+        into a wall is one; a move after the episode ended, or one the world lacks, not)."""
         if self.episode.over:
             self.message = self.over
             return False
@@ -92,16 +108,15 @@ class Drive:
         self.episode.rewards.append(reward)
         self.episode.events.append(info["event"])
         # The page says the same words: "moved right: -1", "hit the wall: -5".
-        self.message = describe(Event[info["event"].upper()], reward, info["slipped"], went)
+        event = Event[info["event"].upper()]
+        self.message = describe(
+            event, reward, info["slipped"], went, restarted=self.env.restarts(event)
+        )
         if terminated or truncated:
             self.episode.over = True
-            self.episode.reached_goal = info["event"] == "goal"
-            ending = (
-                "Goal reached!"
-                if self.episode.reached_goal
-                else ("Time is up." if truncated else "The episode has ended.")
-            )
-            self.message += f"  {ending} Total reward {self.episode.total:+g}. {self.again}"
+            self.episode.ending = Ending[info["ending"].upper()]
+            said = ENDING_SENTENCES[self.episode.ending]
+            self.message += f"  {said} Total reward {self.episode.total:+g}. {self.again}"
         self.episode.messages.append(self.message)
         return True
 

@@ -183,8 +183,9 @@ class GridWorld:
         cells = np.frombuffer("".join(layout.rows).encode("ascii"), dtype=np.uint8)
         wall, goal, small_goal, danger = (ord(c) for c in (WALL, GOAL, SMALL_GOAL, DANGER))
         blocked = cells == wall
-        reaches_goal = (cells == goal) | (cells == small_goal)
-        terminal = reaches_goal | ((cells == danger) & (self.danger is DangerMode.END))
+        goal_cell, small_goal_cell = cells == goal, cells == small_goal
+        ends_in_danger = (cells == danger) & (self.danger is DangerMode.END)
+        terminal = goal_cell | small_goal_cell | ends_in_danger
         acting = ~(blocked | terminal)
         here = np.arange(n_states, dtype=np.int64)
         row, col = np.divmod(here, n_cols)
@@ -222,14 +223,10 @@ class GridWorld:
                 if self.danger is DangerMode.RESTART:
                     s2 = np.where(is_danger, layout.start, target)
                 r_move = np.where(moved, reward_of_cell[target], self.rewards.wall)
-                what = np.where(
-                    ~moved,
-                    Event.WALL,
-                    np.where(
-                        reaches_goal[target],
-                        Event.GOAL,
-                        np.where(is_danger, Event.DANGER, Event.MOVE),
-                    ),
+                what = np.select(
+                    [~moved, goal_cell[target], small_goal_cell[target], is_danger],
+                    [Event.WALL, Event.GOAL, Event.SMALL_GOAL, Event.DANGER],
+                    Event.MOVE,
                 )
                 r_move = r_move + self._shaping_bonus(distance, here, s2, ends)
                 index = (acting, action, k)

@@ -16,7 +16,7 @@ from gymnasium import spaces
 from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.lineworld import LineWorld
 from rewardlab.envs.maps import LINE_MAPS, World, load_map
-from rewardlab.envs.mdp import Event, describe
+from rewardlab.envs.mdp import Ending, Event, describe
 from rewardlab.limits import DEFAULT_MAX_STEPS
 
 
@@ -73,13 +73,22 @@ class TabularEnv(gym.Env[Any, Any]):
         self.steps += 1
         limit = self.mdp.max_steps
         truncated = limit is not None and self.steps >= limit and not terminated
+        ending = Ending(int(self.mdp.endings[s, a, k])) if terminated else Ending.TIME_LIMIT
         info = {
             "event": event.label,
+            # How the episode ended, once it has (the lab's vocabulary), and Gymnasium tools'
+            # usual word for a success.
+            "ending": ending.label if terminated or truncated else None,
+            "is_success": ending is Ending.GOAL,
             "slipped": slipped,
             "prob": float(self.mdp.prob[s, a, k]),
-            "message": describe(event, reward, slipped),
+            "message": describe(event, reward, slipped, restarted=self.restarts(event)),
         }
         return next_state, reward, terminated, truncated, info
+
+    def restarts(self, event: Event) -> bool:
+        """Whether a step with ``event`` puts the robot back at the start (the cliff's rule)."""
+        return event is Event.DANGER and self.world.rules().get("danger") == "restart"
 
     def render(self) -> str | None:
         if self.render_mode == "ansi":

@@ -209,4 +209,5 @@ class LineWorld:
             rows=self.rows(),
             deltas=self.deltas,
             name=self.name,
+            line=True,
         )

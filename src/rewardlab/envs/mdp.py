@@ -12,11 +12,13 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import IntEnum
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
 
 from rewardlab.envs.actions import arrow_of
+from rewardlab.envs.numbers import percent
 from rewardlab.errors import ConfigError
 
 
@@ -29,6 +31,8 @@ class Event(IntEnum):
     GOAL = 3
     STAY = 4
     """A terminal or blocked state's self-loop: nothing happens."""
+    SMALL_GOAL = 5
+    """A map's small goal (``g``): it ends the episode for less than the goal pays."""
 
     @property
     def label(self) -> str:
@@ -46,19 +50,118 @@ _EVENT_MESSAGES = {
     Event.DANGER: "entered danger",
     Event.GOAL: "reached the goal",
     Event.STAY: "the episode is over",
+    Event.SMALL_GOAL: "reached the small goal",
 }
 SLIP_PREFIX = "slipped and "
 """Put before an event's message when the move went sideways."""
 
 
-def describe(event: Event, reward: float, slipped: bool = False, went: str | None = None) -> str:
+class Ending(IntEnum):
+    """How an episode ends: the lab's one vocabulary of outcomes.
+
+    A success is reaching the goal, and only that. The small goal (a map's ``g``, or any
+    other ending that pays more than nothing) is counted and said apart from it everywhere
+    a success is. Code 0 on an outcome means it does not end the episode; on an episode,
+    that the time limit cut it off.
+    """
+
+    TIME_LIMIT = 0
+    GOAL = 1
+    SMALL_GOAL = 2
+    DANGER = 3
+    """An ending danger cell (for a model without labels: an ending that pays nothing or less,
+    such as FrozenLake's holes)."""
+
+    @property
+    def label(self) -> str:
+        """Its name in JSON: ``goal``, ``small_goal``, ``danger``, ``time_limit``."""
+        return self.name.lower()
+
+    @property
+    def words(self) -> str:
+        """What the episode did, for sentences: ``reached the small goal``."""
+        return _ENDING_WORDS[self]
+
+    @property
+    def noun(self) -> str:
+        """The ending as a thing, for tables and legends: ``the small goal``."""
+        return _ENDING_NOUNS[self]
+
+
+_ENDING_WORDS = {
+    Ending.TIME_LIMIT: "ran out of time",
+    Ending.GOAL: "reached the goal",
+    Ending.SMALL_GOAL: "reached the small goal",
+    Ending.DANGER: "ended in danger",
+}
+_ENDING_NOUNS = {
+    Ending.TIME_LIMIT: "the time limit",
+    Ending.GOAL: "the goal",
+    Ending.SMALL_GOAL: "the small goal",
+    Ending.DANGER: "danger",
+}
+ENDINGS: tuple[Ending, ...] = tuple(Ending)
+"""Every ending in code order: what per-ending counts and shares are indexed by."""
+
+
+def ending_shares(codes: NDArray[np.integer] | Sequence[int]) -> dict[str, float]:
+    """The share of episodes with each ending, by label: ``{"goal": 0.36, …}``."""
+    counts = np.bincount(np.asarray(codes, dtype=np.int64), minlength=len(ENDINGS))
+    total = max(1, int(counts.sum()))
+    return {ending.label: float(counts[ending] / total) for ending in ENDINGS}
+
+
+def endings_said(shares: Mapping[str, float], mdp: TabularMDP | None = None) -> str:
+    """The shares of each ending in words, the goal first: ``36% reached the goal and 64%
+    reached the small goal``. The goal is always said (it is the success), and so is every
+    other way the model can end when ``mdp`` is given; the time limit when it happened."""
+    possible = mdp.endings_present() if mdp is not None else set()
+    parts = [
+        f"{percent(shares.get(ending.label, 0.0))} {ending.words}"
+        for ending in (Ending.GOAL, Ending.SMALL_GOAL, Ending.DANGER, Ending.TIME_LIMIT)
+        if ending is Ending.GOAL
+        or shares.get(ending.label, 0.0) > 0
+        or (ending in possible and ending is not Ending.TIME_LIMIT)
+    ]
+    return parts[0] if len(parts) == 1 else f"{', '.join(parts[:-1])} and {parts[-1]}"
+
+
+def place(shape: tuple[int, int] | None, state: int, *, line: bool = False) -> str:
+    """A state as people read it: ``row 5, column 3`` (counted from 1) on a grid.
+
+    The chapter's 1-D robot names its positions as the chapter's code numbers them
+    (``position 0`` is the start of its line); a model whose states are no grid (Taxi)
+    has only its state number.
+    """
+    if line:
+        return f"position {state}"
+    if shape is None:
+        return f"state {state}"
+    row, col = divmod(int(state), shape[1])
+    return f"row {row + 1}, column {col + 1}"
+
+
+RESTART_SUFFIX = ", back to the start"
+"""Put after a danger step's words when danger sends the robot back to the start."""
+
+
+def describe(
+    event: Event,
+    reward: float,
+    slipped: bool = False,
+    went: str | None = None,
+    restarted: bool = False,
+) -> str:
     """A learner-facing sentence for one step, e.g. ``'hit the wall: -5'``.
 
     A move names the direction ``went``, where the robot really went, when it is given:
-    ``'slipped and moved left: -1'`` (the page's ``describe`` in world.js says the same).
+    ``'slipped and moved left: -1'`` (the page's ``describe`` in world.js says the same);
+    a danger step that sends the robot back to the start says so:
+    ``'entered danger: -100, back to the start'``.
     """
     what = f"{event.message} {went}" if event is Event.MOVE and went else event.message
-    return f"{SLIP_PREFIX if slipped else ''}{what}: {reward:+g}"
+    back = RESTART_SUFFIX if restarted else ""
+    return f"{SLIP_PREFIX if slipped else ''}{what}: {reward:+g}{back}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,11 +193,15 @@ class TabularMDP:
     max_steps: int | None = None
     """Steps after which an episode is truncated (never terminated)."""
     name: str = "mdp"
-    reaches_goal: NDArray[np.bool_] | None = None
-    """Which outcomes end the episode at a goal: the lab's one meaning of success.
+    line: bool = False
+    """The states are positions on the chapter's line (named ``position p``, see :func:`place`)."""
+    ending: NDArray[np.int8] | None = None
+    """How each outcome ends the episode, an :class:`Ending` code (0: it goes on).
 
-    Left out, it is worked out once: the GOAL event where the world labels its outcomes,
-    else :func:`best_endings` (FrozenLake's G, CliffWalking's goal, Taxi's drop-off)."""
+    Left out, it is worked out once: from the events where the world labels its outcomes
+    (GOAL, SMALL_GOAL, DANGER), else by :func:`endings_by_reward` (FrozenLake's G,
+    CliffWalking's goal and Taxi's drop-off are the goal). Outcomes of a state where the
+    episode is already over end nothing: nobody acts there."""
 
     def __post_init__(self) -> None:
         shape = self.next_state.shape
@@ -111,30 +218,50 @@ class TabularMDP:
             raise ConfigError(f"the start distribution sums to {self.start.sum()}, not 1")
         if not self.action_names:
             object.__setattr__(self, "action_names", tuple(str(a) for a in range(shape[1])))
-        if self.reaches_goal is None:
-            goal = (
-                (self.event == Event.GOAL) & self.terminated
-                if self.event is not None
-                else best_endings(self.reward, self.terminated & (self.prob > 0))
-            )
-            object.__setattr__(self, "reaches_goal", np.asarray(goal, dtype=bool))
-        elif self.reaches_goal.shape != shape:
-            raise ConfigError(f"reaches_goal has shape {self.reaches_goal.shape}, expected {shape}")
+        if self.ending is None:
+            object.__setattr__(self, "ending", self._endings())
+        elif self.ending.shape != shape:
+            raise ConfigError(f"ending has shape {self.ending.shape}, expected {shape}")
         for array in (
             self.next_state,
             self.prob,
             self.reward,
             self.terminated,
             self.start,
-            self.goal,
+            self.endings,
         ):
             array.setflags(write=False)
 
+    def _endings(self) -> NDArray[np.int8]:
+        ended = self.terminated & (self.prob > 0) & ~self.terminal_mask[:, None, None]
+        if self.event is None:
+            return endings_by_reward(self.reward, ended)
+        codes = np.zeros(self.next_state.shape, dtype=np.int8)
+        for event, ending in _EVENT_ENDINGS.items():
+            codes[ended & (self.event == event)] = ending
+        return codes
+
     @property
+    def endings(self) -> NDArray[np.int8]:
+        """:attr:`ending`, always filled in."""
+        assert self.ending is not None, "filled in by __post_init__"
+        return self.ending
+
+    @cached_property
     def goal(self) -> NDArray[np.bool_]:
-        """:attr:`reaches_goal`, always filled in."""
-        assert self.reaches_goal is not None, "filled in by __post_init__"
-        return self.reaches_goal
+        """Which outcomes reach the goal: the lab's one meaning of success."""
+        goal: NDArray[np.bool_] = np.asarray(self.endings == Ending.GOAL)
+        goal.setflags(write=False)
+        return goal
+
+    def place(self, state: int) -> str:
+        """State ``state`` as people read it (``row 5, column 3``); see :func:`place`."""
+        return place(self.shape, state, line=self.line)
+
+    def endings_present(self) -> set[Ending]:
+        """The ways an episode can end in this model (the time limit always can)."""
+        codes = np.unique(self.endings[self.prob > 0])
+        return {Ending.TIME_LIMIT, *(Ending(int(code)) for code in codes)}
 
     @property
     def n_states(self) -> int:
@@ -174,18 +301,28 @@ class TabularMDP:
         return np.asarray((self.prob * self.reward).sum(axis=2))
 
 
-def best_endings(reward: NDArray[np.float64], ended: NDArray[np.bool_]) -> NDArray[np.bool_]:
-    """Which of the ``ended`` steps reach the goal, for a world that does not say: those
-    paying the most of all the ways to end.
+_EVENT_ENDINGS = {Event.GOAL: Ending.GOAL, Event.SMALL_GOAL: Ending.SMALL_GOAL,
+                  Event.DANGER: Ending.DANGER}
+
+
+def endings_by_reward(reward: NDArray[np.float64], ended: NDArray[np.bool_]) -> NDArray[np.int8]:
+    """How each of the ``ended`` steps ends, for a world that does not say: the ending that
+    pays the most is the goal, any other that pays more than nothing a small goal, and the
+    rest danger.
 
     It is right for Gymnasium's toy-text worlds (FrozenLake's G pays 1 and a hole 0,
     CliffWalking ends only at its goal, Taxi only at a right drop-off), and it is the rule
     model-free training applies to the episodes it saw end (see
     :func:`rewardlab.agents.gym_loop.train_by_stepping`).
     """
+    codes = np.zeros(ended.shape, dtype=np.int8)
     if not ended.any():
-        return np.zeros(ended.shape, dtype=bool)
-    return np.asarray(ended & (reward >= reward[ended].max()))
+        return codes
+    best = reward >= reward[ended].max()
+    codes[ended & (reward > 0)] = Ending.SMALL_GOAL
+    codes[ended & (reward <= 0)] = Ending.DANGER
+    codes[ended & best] = Ending.GOAL
+    return codes
 
 
 def mdp_from_transitions(

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from html import escape
 
 from rewardlab.envs.layout import DANGER, EMPTY, GOAL, SMALL_GOAL, START, WALL
+from rewardlab.envs.numbers import minus, minus_in_numbers, number
 from rewardlab.envs.render import ROBOT, SYMBOLS
 
 INK = "#1d2433"
@@ -38,18 +39,6 @@ ICONS = {**SYMBOLS, EMPTY: ""}
 """The terminal's emoji of each cell, but none on a normal cell (its colour says it)."""
 
 
-def minus(text: str) -> str:
-    """A number as the page prints it: a true minus sign, not a hyphen."""
-    return text.replace("-", "−")
-
-
-def number(value: float) -> str:
-    """A value as the page writes it (``format.js``): two decimals, a true minus, and no
-    sign on what shows as zero: ``−0.43``, ``8.00``, ``0.00``."""
-    text = f"{abs(value):.2f}"
-    return f"−{text}" if value < 0 and float(text) != 0 else text
-
-
 def tick(value: float) -> str:
     """An axis label: as short as it can be, with a true minus (``−150``, ``2.5``)."""
     return minus(f"{value:g}")
@@ -64,6 +53,7 @@ def _tag(name: str, body: str = "", **attributes: object) -> str:
     attrs = " ".join(
         f'{key.rstrip("_").replace("_", "-")}="{escape(str(value))}"'
         for key, value in attributes.items()
+        if value is not None
     )
     opening = f"{name} {attrs}" if attrs else name
     return f"<{opening}>{body}</{name}>" if body else f"<{opening}/>"
@@ -200,20 +190,24 @@ def curve_svg(
     returns: Sequence[float],
     smooth: Sequence[float],
     *,
+    greedy: tuple[Sequence[int], Sequence[float]] | None = None,
     label: str = "",
     width: int = 560,
-    height: int = 220,
+    height: int = 240,
 ) -> str:
-    """A learning curve: each episode's return (faint) and their moving average (bold)."""
-    pad_left, pad_right, pad_top, pad_bottom = 52, 16, 12, 40
+    """A learning curve: each episode's return (faint), their moving average (bold) and,
+    when given as ``(episodes trained, return)`` points, the greedy policy's return."""
+    pad_left, pad_right, pad_top, pad_bottom = 52, 16, 44, 40
     n = len(returns)
-    low, high = min(*returns, *smooth), max(*returns, *smooth)
+    extra = list(greedy[1]) if greedy else []
+    low, high = min(*returns, *smooth, *extra), max(*returns, *smooth, *extra)
     if high - low < 1e-9:
         low -= 1
     plot_w, plot_h = width - pad_left - pad_right, height - pad_top - pad_bottom
 
-    def x(i: float) -> float:
-        return pad_left + (i / (n - 1) * plot_w if n > 1 else plot_w / 2)
+    def x(done: float) -> float:
+        """Where the curve is after ``done`` episodes (episode i's return is at i + 1)."""
+        return pad_left + done / max(1, n) * plot_w
 
     def y(v: float) -> float:
         return pad_top + (high - v) / (high - low) * plot_h
@@ -225,22 +219,34 @@ def curve_svg(
         parts.append(_tag("text", tick(mark), x=pad_left - 6, y=f"{y(mark):.1f}", font_size=12,
                           text_anchor="end", dominant_baseline="central", fill=MUTED,
                           font_family="DejaVu Sans Mono, monospace"))
-    for episode in nice_ticks(1, max(1, n), 5):
-        parts.append(_tag("text", tick(episode), x=f"{x(episode - 1):.1f}",
+    for episode in nice_ticks(0, max(1, n), 5):
+        parts.append(_tag("text", tick(episode), x=f"{x(episode):.1f}",
                           y=height - pad_bottom + 16, font_size=12, text_anchor="middle",
                           fill=MUTED, font_family="DejaVu Sans Mono, monospace"))
-    parts.append(_tag("text", "episode", x=pad_left + plot_w / 2, y=height - 6, font_size=12.5,
-                      text_anchor="middle", fill=MUTED))
+    parts.append(_tag("text", "episodes trained", x=pad_left + plot_w / 2, y=height - 6,
+                      font_size=12.5, text_anchor="middle", fill=MUTED))
     parts.append(_tag("text", "return", x=14, y=pad_top + plot_h / 2, font_size=12.5,
                       text_anchor="middle", fill=MUTED,
                       transform=f"rotate(-90 14 {pad_top + plot_h / 2:.1f})"))
     parts.append(_tag("line", x1=pad_left, x2=pad_left, y1=pad_top, y2=pad_top + plot_h,
                       stroke="#8d99ab"))
     for series, stroke_width, opacity in ((returns, 1, "0.35"), (smooth, 2.4, "1")):
-        points = " ".join(f"{x(i):.1f},{y(v):.1f}" for i, v in enumerate(series))
+        points = " ".join(f"{x(i + 1):.1f},{y(v):.1f}" for i, v in enumerate(series))
         parts.append(_tag("polyline", points=points, fill="none", stroke=ACCENT,
                           stroke_width=stroke_width, stroke_opacity=opacity,
                           stroke_linejoin="round"))
+    legend = [("training return, exploring included (moving average)", ACCENT, "")]
+    if greedy:
+        points = " ".join(f"{x(e):.1f},{y(v):.1f}" for e, v in zip(*greedy, strict=True))
+        parts.append(_tag("polyline", points=points, fill="none", stroke=TRAIL, stroke_width=2.4,
+                          stroke_dasharray="6 3", stroke_linejoin="round"))
+        legend.append(("greedy policy, no exploring", TRAIL, "6 3"))
+    for row, (words, colour, dashes) in enumerate(legend):
+        line_y = 10 + 16 * row
+        parts.append(_tag("line", x1=pad_left, x2=pad_left + 22, y1=line_y, y2=line_y,
+                          stroke=colour, stroke_width=2.4, stroke_dasharray=dashes or None))
+        parts.append(_tag("text", escape(words), x=pad_left + 28, y=line_y, font_size=11.5,
+                          fill=INK, dominant_baseline="central"))
     return _tag(
         "svg", "".join(parts), xmlns="http://www.w3.org/2000/svg", width=width, height=height,
         viewBox=f"0 0 {width} {height}", role="img", aria_label=label or "learning curve",
@@ -256,11 +262,3 @@ def figure(*pictures: str, caption: str = "", notes: Sequence[str] = ()) -> str:
     return f'<div class="rewardlab-figure">{head}<div>{row}</div>{tail}</div>'
 
 
-def minus_in_numbers(text: str) -> str:
-    """Turn a hyphen before a digit into a true minus sign ("reward -5" → "reward −5")."""
-    out = []
-    for i, char in enumerate(text):
-        following = text[i + 1] if i + 1 < len(text) else ""
-        before = text[i - 1] if i else " "
-        out.append("−" if char == "-" and following.isdigit() and not before.isalnum() else char)
-    return "".join(out)

@@ -6,6 +6,10 @@
   the charging station, in how many steps against the shortest route, whether it walks
   through danger or bumps walls on purpose. A table's numbers alone prove little: a goal
   of +4 looks small next to danger −10, yet the robot still arrives by the shortest route.
+  Where equally good moves lead both through danger and round it (or to the goal and to
+  the small goal), the finding says it is a tie instead of trusting the path drawn; the
+  danger reward of that tie, d*, is exact (:mod:`rewardlab.lessons.routes`). A goal that
+  pays nothing or less gets a remark (quiz question 8) and what the robot then does.
 - Activity 2, grid world: a map file gets a validation report (the map rules, the
   activity's 5 × 5 with start, goal and danger) and the same best-robot findings as
   Activity 1 under the learner's reward table.
@@ -24,7 +28,6 @@ import dataclasses
 import json
 import math
 import tomllib
-from collections import deque
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,9 +39,11 @@ from numpy.typing import NDArray
 from rewardlab.envs.gridworld import GridWorld
 from rewardlab.envs.layout import DANGER, GOAL, SMALL_GOAL, parse_layout
 from rewardlab.envs.maps import World, load_map
-from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.envs.mdp import Ending, Event, TabularMDP, place
+from rewardlab.envs.numbers import number, percent, reward
 from rewardlab.envs.rewards import Rewards
 from rewardlab.errors import ConfigError, ConvergenceError, LayoutError
+from rewardlab.lessons import routes
 from rewardlab.planning import Rollout, greedy_rollout, value_iteration
 
 Level = Literal["ok", "advice", "problem"]
@@ -155,7 +160,7 @@ def _read_toml(text: str, file: Path) -> list[Entry]:
 
 def _read_csv(text: str, file: Path) -> list[Entry]:
     entries: list[Entry] = []
-    for number, row in enumerate(csv.reader(text.splitlines()), start=1):
+    for line, row in enumerate(csv.reader(text.splitlines()), start=1):
         cells = [cell.strip() for cell in row]
         if not any(cells) or cells[0].startswith("#"):
             continue
@@ -163,14 +168,14 @@ def _read_csv(text: str, file: Path) -> list[Entry]:
             continue  # the header row
         if len(cells) < 2:
             raise ConfigError(
-                f"{file} line {number}: expected event,reward[,reason], got {','.join(row)!r}",
+                f"{file} line {line}: expected event,reward[,reason], got {','.join(row)!r}",
                 field="table",
             )
         try:
             value: object = float(cells[1])
         except ValueError:
             value = cells[1]
-        entries.append((cells[0], value, f"line {number}"))
+        entries.append((cells[0], value, f"line {line}"))
     return entries
 
 
@@ -252,7 +257,7 @@ class BestRobot:
     walk: Rollout
     """The greedy walk, among equally good moves taking the one that arrives soonest."""
     shortest: int | None
-    """Fewest moves from the start to the goal the walk ends at (else to the nearest goal)."""
+    """Fewest moves from the start to where the walk arrives (else to the nearest goal)."""
     shortest_safe: int | None
     """The same, never entering danger; ``None`` when every route crosses danger."""
     danger_cells: list[int]
@@ -262,10 +267,22 @@ class BestRobot:
     """The greedy walk taking the first of equally good moves, when it never arrives
     although ``walk`` does: wandering scores as well as arriving."""
     arrival_chance: float | None = None
-    """On a slippery map, the chance its best moves reach a goal within the time limit."""
+    """On a slippery map, the chance its best moves reach the goal within the time limit."""
     safe_danger: float | None = None
-    """When it walks through danger though a safe route exists: the largest whole-number
-    danger reward at which it takes a safe route instead."""
+    """d*, exact: the danger reward at which a safe route and a route through danger are
+    equally good (below it the best robot keeps off danger). Given when the walk goes
+    through danger though a safe route exists, or when the table is at the tie."""
+    danger_tie: bool = False
+    """Under the table, a safe route and a route through danger to where the walk arrives
+    are both optimal: the best robot may go either way."""
+    goal_tie: bool = False
+    """Reaching the goal and stopping at the small goal are both optimal."""
+    safe_route: Rollout | None = None
+    """The walk the best robot takes below d* (danger moves forbidden)."""
+    value: float | None = None
+    """The walk's exact discounted return from the start, V*(start) (moves never slip)."""
+    without_goal: float | None = None
+    """When the goal pays nothing or less: the best return that never reaches the goal."""
 
     def to_dict(self) -> dict[str, Any]:
         walk = self.walk
@@ -275,6 +292,7 @@ class BestRobot:
             "shortest_steps": self.shortest,
             "shortest_safe_steps": self.shortest_safe,
             "total_reward": walk.total_reward,
+            "ending": walk.ending.label,
             "reached_goal": walk.reached_goal,
             "loop": walk.loop,
             "wall_bumps": walk.events.count("wall"),
@@ -283,6 +301,9 @@ class BestRobot:
             "dawdling_scores_as_well": self.dawdle is not None,
             "arrival_chance": self.arrival_chance,
             "danger_for_a_safe_route": self.safe_danger,
+            "danger_tie": self.danger_tie,
+            "goal_tie": self.goal_tie,
+            "start_value": self.value,
             "verdict": walk.verdict(),
         }
 
@@ -290,77 +311,66 @@ class BestRobot:
 def best_robot(world: World, gamma: float) -> BestRobot:
     """Solve ``world`` exactly (value iteration) and walk its greedy policy from the start.
 
-    Where several moves are equally good, the walk takes the one that reaches the goal in
-    the fewest of those moves, so "it never arrives" means no best behaviour arrives.
+    Where several moves are equally good, the walk takes the one that arrives (at the goal
+    or the small goal) in the fewest of those moves, so "it never arrives" means no best
+    behaviour arrives; the ties that remain are found along the optimal moves and said.
 
     Raises:
         ConvergenceError: with γ = 1 the values do not settle (e.g. wandering pays).
     """
     mdp = world.mdp()
     plan = value_iteration(world, gamma=gamma)
-    soonest = _soonest_first(mdp, plan.optimal_actions())
+    best = plan.optimal_actions()
+    soonest = routes.soonest_first(mdp, best)
     walk = greedy_rollout(mdp, soonest, exact=True)
     first_best = greedy_rollout(mdp, plan.q, exact=True)
-    chance = None
-    if walk.stochastic:
-        policy = np.argmax(soonest, axis=1)
-        chance = _arrival_chance(mdp, policy, world.max_steps)
-    target = walk.states[-1] if walk.reached_goal else None
-    safe = _fewest_moves(mdp, target, avoid_danger=True)
-    crosses = walk.reached_goal and "danger" in walk.events and not walk.stochastic
-    return BestRobot(
+    arrives = walk.ending in routes.ARRIVALS
+    target = walk.states[-1] if arrives else None
+    safe = routes.fewest_moves(mdp, target, avoid_danger=True)
+    robot = BestRobot(
         walk,
-        _fewest_moves(mdp, target, avoid_danger=False),
+        routes.fewest_moves(mdp, target, avoid_danger=False),
         safe,
         _danger_entered(world, walk, 0, walk.steps),
         gamma,
-        first_best if walk.reached_goal and not first_best.reached_goal else None,
-        chance,
-        danger_for_a_safe_route(world, gamma) if crosses and safe is not None else None,
+        first_best if arrives and first_best.ending not in routes.ARRIVALS else None,
+    )
+    if walk.stochastic:
+        chance = _arrival_chance(mdp, np.argmax(soonest, axis=1), world.max_steps)
+        return dataclasses.replace(robot, arrival_chance=chance)
+    along = routes.endings_along(mdp, best)
+    danger_tie = arrives and {(walk.ending, True), (walk.ending, False)} <= along
+    crosses = arrives and "danger" in walk.events and safe is not None
+    threshold = routes.danger_threshold(world, gamma) if crosses or danger_tie else None
+    without_goal = None
+    if world.rewards.goal <= 0:
+        elsewhere = routes.best_without(mdp, gamma, routes.intended(mdp).ending == Ending.GOAL)
+        without_goal = None if elsewhere is None else routes.discounted(elsewhere, gamma)
+    return dataclasses.replace(
+        robot,
+        safe_danger=None if threshold is None else threshold.danger,
+        danger_tie=danger_tie,
+        goal_tie={Ending.GOAL, Ending.SMALL_GOAL} <= {ending for ending, _ in along},
+        safe_route=None if threshold is None else threshold.safe,
+        value=routes.discounted(walk, gamma),
+        without_goal=without_goal,
     )
 
 
-def _soonest_walk(world: World, gamma: float) -> Rollout:
-    """The best robot's walk alone (see :func:`best_robot`)."""
-    mdp = world.mdp()
-    best = value_iteration(world, gamma=gamma).optimal_actions()
-    return greedy_rollout(mdp, _soonest_first(mdp, best), exact=True)
-
-
 def danger_for_a_safe_route(world: World, gamma: float) -> float | None:
-    """The largest whole-number danger reward at which the best robot keeps off danger.
+    """d*: the danger reward at which a safe route and a route through danger are equally good.
 
-    Measured, not guessed: the danger reward is made more negative until the best walk
-    takes a safe route, then bisected back (a lower danger reward only makes danger
-    worse, so the walk switches once). ``None`` if no danger reward down to about −10¹²
-    makes it keep off.
+    Exact (see :func:`rewardlab.lessons.routes.danger_threshold`): below d* the best robot
+    takes a safe route, at d* it may go either way (a tie). Given for a world whose moves
+    never slip and whose best robot goes through danger under its own table, or may;
+    ``None`` otherwise, or when no safe route exists.
     """
-
-    def keeps_off(danger: float) -> bool:
-        changed = world.replace(rewards=dataclasses.replace(world.rewards, danger=danger))
-        walk = _soonest_walk(changed, gamma)
-        return walk.reached_goal and "danger" not in walk.events
-
-    crosses = world.rewards.danger
-    gap = max(1.0, abs(crosses))
-    for _ in range(40):
-        if keeps_off(crosses - gap):
-            break
-        crosses, gap = crosses - gap, gap * 2
-    else:
-        return None
-    keeps = crosses - gap
-    while crosses - keeps > 0.5:
-        middle = (crosses + keeps) / 2
-        crosses, keeps = (crosses, middle) if keeps_off(middle) else (middle, keeps)
-    whole = float(math.floor(crosses))
-    # Within half a unit of the switch: the whole number below `crosses` is safe unless it
-    # lies in the gap, and then the one below it is safe.
-    return whole if keeps_off(whole) else whole - 1
+    threshold = routes.danger_threshold(world, gamma)
+    return None if threshold is None else threshold.danger
 
 
 def _arrival_chance(mdp: TabularMDP, policy: NDArray[np.int64], steps: int) -> float:
-    """The chance that following ``policy`` from the start reaches a goal within ``steps``."""
+    """The chance that following ``policy`` from the start reaches the goal within ``steps``."""
     rows = np.arange(mdp.n_states)
     prob, there = mdp.prob[rows, policy], mdp.next_state[rows, policy]
     goal, ends = mdp.goal[rows, policy], mdp.terminated[rows, policy]
@@ -368,62 +378,6 @@ def _arrival_chance(mdp: TabularMDP, policy: NDArray[np.int64], steps: int) -> f
     for _ in range(steps):
         chance = (prob * np.where(goal, 1.0, np.where(ends, 0.0, chance[there]))).sum(axis=1)
     return float(chance @ mdp.start)
-
-
-def _intended(mdp: TabularMDP) -> tuple[NDArray[Any], ...]:
-    """Each move's outcome when it goes where it is aimed (as the greedy walk takes it)."""
-    if mdp.slipped is not None:
-        k = np.argmax(~mdp.slipped & (mdp.prob > 0), axis=2)
-    else:
-        k = np.argmax(mdp.prob, axis=2)
-    pick = k[:, :, None]
-    event = mdp.event if mdp.event is not None else np.full(mdp.next_state.shape, Event.MOVE)
-    arrays = (mdp.next_state, event, mdp.terminated, mdp.goal)
-    return tuple(np.take_along_axis(array, pick, axis=2)[:, :, 0] for array in arrays)
-
-
-def _soonest_first(mdp: TabularMDP, best: NDArray[np.bool_]) -> NDArray[np.float64]:
-    """Scores whose greedy actions are the optimal ones that reach a goal in fewest moves.
-
-    With γ = 1 and free moves, or γ = 0, many moves are equally good and the first of
-    them may go round in circles; ranking them keeps the walk an optimal one that arrives.
-    """
-    next_state, _, terminated, goal = _intended(mdp)
-    moves_left = np.full(mdp.n_states, np.inf)
-    # Backward relaxation along optimal moves only, one more move per sweep.
-    for _ in range(mdp.n_states):
-        via = np.where(terminated, np.inf, moves_left[next_state])
-        arrive = np.where(goal, 1.0, 1.0 + via)
-        updated = np.minimum(moves_left, np.where(best, arrive, np.inf).min(axis=1))
-        if np.array_equal(updated, moves_left):
-            break
-        moves_left = updated
-    never = mdp.n_states + 2.0
-    arrive_in = np.where(goal, 1.0, 1.0 + np.where(terminated, never, moves_left[next_state]))
-    return np.where(best, -np.minimum(arrive_in, never), -2 * never)
-
-
-def _fewest_moves(mdp: TabularMDP, target: int | None, *, avoid_danger: bool) -> int | None:
-    """Breadth-first search from the start to ``target`` (a goal cell; ``None``: any goal)."""
-    next_state, event, terminated, goal = _intended(mdp)
-    start = mdp.start_state
-    distance = {start: 0}
-    goals: dict[int, int] = {}
-    queue = deque([start])
-    while queue:
-        state = queue.popleft()
-        for action in range(mdp.n_actions):
-            if avoid_danger and event[state, action] == Event.DANGER:
-                continue
-            there = int(next_state[state, action])
-            if goal[state, action]:
-                goals.setdefault(there, distance[state] + 1)
-            elif not terminated[state, action] and there not in distance:
-                distance[there] = distance[state] + 1
-                queue.append(there)
-    if target is not None:
-        return goals.get(target)
-    return min(goals.values(), default=None)
 
 
 def _entered_cell(world: World, state: int, action: int) -> int:
@@ -443,11 +397,7 @@ def _bumped(world: World, state: int, action: int) -> str:
 
 
 def _where(world: World, state: int) -> str:
-    n_rows, n_cols = world.shape
-    if n_rows == 1:
-        return f"position {state}"
-    row, col = divmod(state, n_cols)
-    return f"row {row + 1}, column {col + 1}"
+    return place(world.shape, state, line=world.mdp().line)
 
 
 def _cells(world: World, states: list[int]) -> str:
@@ -460,8 +410,10 @@ def best_robot_findings(world: World, robot: BestRobot) -> list[Finding]:
     """What the optimal robot does, each finding read off its walk and the map's routes."""
     if robot.arrival_chance is not None:
         # Slips decide where it goes: the walk shows intentions, so judge how often it arrives.
-        return _slippery(world, robot)
-    found = [_arrives(world, robot) if robot.walk.reached_goal else _never_arrives(world, robot)]
+        return [*_slippery(world, robot), *_goal_not_positive(world, robot)]
+    arrives = robot.walk.ending in routes.ARRIVALS
+    found = [_arrives(world, robot) if arrives else _never_arrives(world, robot)]
+    found.extend(_goal_not_positive(world, robot))
     found.extend(_dawdling(world, robot))
     found.extend(_danger_findings(world, robot))
     found.extend(_goal_choice(world, robot))
@@ -471,9 +423,9 @@ def best_robot_findings(world: World, robot: BestRobot) -> list[Finding]:
 def _arrives(world: World, robot: BestRobot) -> Finding:
     walk, shortest, safe = robot.walk, robot.shortest, robot.shortest_safe
     steps = walk.steps
-    total = f"total reward {walk.total_reward:+g}"
+    total = f"total reward {reward(walk.total_reward)}"
     slips = " if no move slips" if walk.stochastic else ""
-    reaches = f"it reaches {_goal_name(world, walk.states[-1])} in {steps} steps{slips}"
+    reaches = f"it reaches {walk.ending.noun} in {steps} steps{slips}"
     if steps == shortest:
         return Finding("ok", f"{reaches}, the shortest route ({total})")
     if steps == safe and not robot.danger_cells:
@@ -495,12 +447,12 @@ def _never_arrives(world: World, robot: BestRobot) -> Finding:
     # The walk prefers arriving among equally good moves, so not arriving is strictly better.
     if walk.terminated:
         what = (
-            f"it ends the episode in danger at {_where(world, walk.states[-1])} after "
-            f"{walk.steps} steps, on purpose"
+            f"it ends the episode in {walk.ending.noun} at {_where(world, walk.states[-1])} "
+            f"after {walk.steps} steps, on purpose"
         )
     elif walk.loop:
         first = _loop_start(walk)
-        what = f"{_loop_kind(world, walk, first)}, {sum(walk.rewards[first:]):+g} each time"
+        what = f"{_loop_kind(world, walk, first)}, {reward(sum(walk.rewards[first:]))} each time"
     else:
         return Finding(
             "problem",
@@ -510,6 +462,41 @@ def _never_arrives(world: World, robot: BestRobot) -> Finding:
         "problem",
         f"it never arrives: {what}; under your table that is worth more to it than reaching {away}",
     )
+
+
+def _goal_not_positive(world: World, robot: BestRobot) -> list[Finding]:
+    """Quiz question 8: reaching the goal should normally pay a (large) positive reward."""
+    goal = world.rewards.goal
+    if goal > 0 or GOAL not in "".join(world.rows()):
+        return []
+    said = (
+        f"the goal pays {reward(goal)}: a robot reaching the goal should normally receive a "
+        "positive reward (quiz question 8)"
+    )
+    walk = robot.walk
+    if robot.arrival_chance == 0:
+        does = "its best moves never reach it"
+    elif robot.arrival_chance is not None:
+        does = f"its best moves reach it {percent(robot.arrival_chance)} of the time"
+    elif walk.ending is Ending.SMALL_GOAL:
+        does = "the best robot stops at the small goal (g) instead"
+    elif walk.ending is not Ending.GOAL:
+        does = "the best robot never reaches it"
+    elif robot.value is None or robot.without_goal is None:
+        does = "the best robot still reaches it: anything else is worth even less to it"
+    elif routes.ties(robot.value, robot.without_goal):
+        does = (
+            "reaching it and never reaching it are equally good (a tie): from the start "
+            f"both are worth {number(robot.value)} (γ = {robot.gamma:g})"
+        )
+    else:
+        does = (
+            "the best robot still reaches it, because anything else is worth even less: "
+            f"from the start, arriving is worth {number(robot.value)} (γ = {robot.gamma:g}) "
+            "and the best it can do without reaching the goal is worth "
+            f"{number(robot.without_goal)}"
+        )
+    return [Finding("advice", f"{said}; here {does}")]
 
 
 def _loop_start(walk: Rollout) -> int:
@@ -569,29 +556,37 @@ def _slippery(world: World, robot: BestRobot) -> list[Finding]:
         Finding(
             "ok",
             f"its moves may slip, so the path drawn is only what it aims for: its best moves "
-            f"reach the goal {chance:.0%} of the time within {limit} steps",
+            f"reach the goal {percent(chance)} of the time within {limit} steps",
         )
     ]
 
 
 def _danger_findings(world: World, robot: BestRobot) -> list[Finding]:
     walk, cells = robot.walk, robot.danger_cells
+    if DANGER not in "".join(world.rows()):
+        return []
+    if robot.danger_tie:
+        return [_danger_tie(world, robot)]
     if not cells:
-        has_danger = DANGER in "".join(world.rows())
-        return [Finding("ok", "it never steps on danger")] if has_danger else []
-    if not walk.reached_goal:
+        return [Finding("ok", "it never steps on danger")]
+    if walk.ending not in routes.ARRIVALS:
         return _danger_on_the_way(world, walk)
     where = _cells(world, cells)
     safe = robot.shortest_safe
     if safe is None:
-        return [Finding("ok", f"it crosses danger at {where} because every route to the goal does")]
-    if robot.safe_danger is not None:
+        return [
+            Finding(
+                "ok", f"it crosses danger at {where} because every route to {walk.ending.noun} does"
+            )
+        ]
+    below = _below_the_tie(robot)
+    if below:
         saves = f"to save {safe - walk.steps} steps over" if safe > walk.steps else "rather than"
         return [
             Finding(
                 "advice",
                 f"it walks through danger at {where} {saves} the safe route ({safe} steps); "
-                f"with danger {robot.safe_danger:+g} or lower it would take the safe route",
+                f"{below}",
             )
         ]
     return [
@@ -600,6 +595,77 @@ def _danger_findings(world: World, robot: BestRobot) -> list[Finding]:
             f"it walks through danger at {where} though there is a safe route ({safe} steps)",
         )
     ]
+
+
+def _takes_safe_route(robot: BestRobot) -> bool:
+    """Below d* the best robot keeps off danger and still arrives where it does now."""
+    route = robot.safe_route
+    walk = robot.walk
+    return (
+        robot.safe_danger is not None
+        and route is not None
+        and route.ending is walk.ending
+        and route.states[-1] == walk.states[-1]
+    )
+
+
+def _danger_number(danger: float) -> tuple[str, bool]:
+    """d* as the lab writes a reward, and whether that text is d* exactly (not rounded)."""
+    return reward(danger), routes.ties(danger, round(danger, 2))
+
+
+def _below_the_tie(robot: BestRobot) -> str:
+    """Where the safe route takes over, for a walk that goes through danger and need not."""
+    if not _takes_safe_route(robot):
+        return ""
+    assert robot.safe_danger is not None and robot.safe_route is not None
+    route = robot.safe_route
+    which = (
+        "the safe route"
+        if route.steps == robot.shortest_safe
+        else f"a safe route ({route.steps} steps)"
+    )
+    text, exact = _danger_number(robot.safe_danger)
+    if exact:
+        return (
+            f"below danger {text} it would take {which}; at exactly {text} a safe route and a "
+            "route through danger are equally good (a tie)"
+        )
+    return (
+        f"a safe route and a route through danger are equally good (a tie) at danger ≈ {text}; "
+        f"below that it would take {which}"
+    )
+
+
+def _danger_tie(world: World, robot: BestRobot) -> Finding:
+    """The table is at the tie: the best robot may keep off danger or walk through it."""
+    walk = robot.walk
+    route = robot.safe_route if _takes_safe_route(robot) else None
+    steps = route.steps if route is not None else robot.shortest_safe
+    if robot.danger_cells:
+        opening = "it may walk through danger"
+        drawn = f"the path drawn goes through danger at {_cells(world, robot.danger_cells)}"
+        safe = f"a safe route ({steps} steps)"
+    else:
+        opening = "it may step on danger"
+        drawn = "the path drawn keeps off danger"
+        safe = "a safe route"
+    lower = ""
+    if robot.safe_danger is not None:
+        text, exact = _danger_number(robot.safe_danger)
+        lower = (
+            f"; below {text} it would take a safe route"
+            if exact
+            else ("; with any lower danger reward it would take a safe route")
+        )
+        opening += f": your danger reward{f', {text},' if exact else ''} is exactly the tie"
+    else:
+        opening += ": under your table it is a tie"
+    return Finding(
+        "advice",
+        f"{opening}, where {safe} and a route through danger to {walk.ending.noun} are equally "
+        f"good, so the best robot may go either way ({drawn}){lower}",
+    )
 
 
 def _danger_on_the_way(world: World, walk: Rollout) -> list[Finding]:
@@ -622,15 +688,21 @@ def _danger_entered(world: World, walk: Rollout, begin: int, end: int) -> list[i
     return list(dict.fromkeys(cells))
 
 
-def _goal_name(world: World, state: int) -> str:
-    return "the small goal" if world.cell(state) == SMALL_GOAL else "the goal"
-
-
 def _goal_choice(world: World, robot: BestRobot) -> list[Finding]:
     walk = robot.walk
-    if not walk.reached_goal or SMALL_GOAL not in "".join(world.rows()):
+    cells = "".join(world.rows())
+    if walk.ending not in routes.ARRIVALS or SMALL_GOAL not in cells or GOAL not in cells:
         return []
-    if world.cell(walk.states[-1]) == SMALL_GOAL:
+    if robot.goal_tie:
+        return [
+            Finding(
+                "advice",
+                "reaching the goal (G) and stopping at the small goal (g) are equally good under "
+                "your table (a tie), so the best robot may do either (the path drawn ends at "
+                f"{walk.ending.noun})",
+            )
+        ]
+    if walk.ending is Ending.SMALL_GOAL:
         return [Finding("advice", "it stops at the small goal (g) and never reaches the goal (G)")]
     return [Finding("ok", "it goes for the goal (G) rather than the small goal (g)")]
 

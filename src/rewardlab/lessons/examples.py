@@ -84,7 +84,8 @@ def _compare_with_optimum(namespace: dict[str, Any]) -> str:
 
 def _verdict_on_gap(gap: float) -> str:
     if gap < 0.01:
-        # A random walk from 0 to 4 takes about 16 moves, so 100 episodes make ~1,600 updates.
+        # A random walk from 0 to 4 takes 20 moves on average (n(n + 1) for n = 4, since a
+        # left move at 0 stays put), so 100 episodes make about 2,000 updates.
         return (
             "Random moves are enough here: Q-learning is off-policy, so 100 episodes of "
             "wandering already pin down Q* to within 0.01."

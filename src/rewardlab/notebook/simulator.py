@@ -12,6 +12,7 @@ from rewardlab.envs.display import rules_line
 from rewardlab.envs.drive import Drive, Episode
 from rewardlab.envs.maps import World, load_map
 from rewardlab.envs.tables import tables
+from rewardlab.errors import ConfigError
 from rewardlab.notebook.bundle import widget_css, widget_esm
 
 
@@ -59,10 +60,21 @@ class Simulator(anywidget.AnyWidget):
         self._show()
 
     def move(self, name: str) -> bool:
-        """Move the robot (``up``, ``down``, ``left``, ``right``); whether it moved."""
-        moved = self._drive.move(name)
+        """Move the robot (``up``, ``down``, ``left``, ``right``); whether it left its cell
+        (``False`` for a bump into a wall, or after the episode ended: see ``message``).
+
+        Raises:
+            ConfigError: this world has no move called ``name`` (the message lists them).
+        """
+        names = self._drive.action_names
+        if name not in names:
+            raise ConfigError(
+                f"there is no move {name!r} here; the moves are {', '.join(names)}", field="move"
+            )
+        before = self._drive.state
+        stepped = self._drive.move(name)
         self._show()
-        return moved
+        return stepped and self._drive.state != before
 
     def reset(self) -> None:
         """Start a new episode with the robot at the start."""
@@ -83,7 +95,9 @@ class Simulator(anywidget.AnyWidget):
         if content.get("reset"):
             self.reset()
         elif isinstance(content.get("move"), str):
-            self.move(content["move"])
+            # A key the world has no move for (Up on the line) is answered in the message.
+            self._drive.move(content["move"])
+            self._show()
 
     def _show(self) -> None:
         episode = self._drive.episode

@@ -8,8 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from rewardlab.envs.layout import SMALL_GOAL
-from rewardlab.envs.mdp import Event, TabularMDP
+from rewardlab.envs.mdp import Ending, Event, TabularMDP, place
 from rewardlab.limits import step_cap
 from rewardlab.planning.greedy import optimal_action_mask
 
@@ -28,16 +27,19 @@ class Rollout:
     rewards: list[float] = field(default_factory=list)
     events: list[str] = field(default_factory=list)
     terminated: bool = False
-    reached_goal: bool = False
+    ending: Ending = Ending.TIME_LIMIT
+    """How the walk ended (:class:`~rewardlab.envs.mdp.Ending`); ``TIME_LIMIT`` when it did
+    not end: it loops or reached the step cap."""
     loop: bool = False
     """The walk came back to a state it had already left: a deterministic greedy policy loops."""
     stochastic: bool = False
     """Moves can end elsewhere (slips): the walk shows intentions, not a sure outcome."""
     exact: bool = False
     """The policy is a planner's optimum, not something learned."""
-    goal: str = "goal"
-    """What the walk reached when it reached a goal: ``goal``, or ``small goal`` (a map's
-    ``g``, which ends the episode for less)."""
+    shape: tuple[int, int] | None = None
+    """The grid the states are cells of, to name them (``row 5, column 3``)."""
+    line: bool = False
+    """The states are positions on the chapter's line."""
 
     @property
     def steps(self) -> int:
@@ -47,30 +49,37 @@ class Rollout:
     def total_reward(self) -> float:
         return float(sum(self.rewards))
 
+    @property
+    def reached_goal(self) -> bool:
+        """Whether the walk reached the goal (the small goal is no success)."""
+        return self.ending is Ending.GOAL
+
+    def place(self, state: int) -> str:
+        return place(self.shape, state, line=self.line)
+
     def verdict(self) -> str:
         """One sentence: where the walk ended and why."""
-        if self.reached_goal:
-            text = (
-                f"reached the {self.goal} in {_steps(self.steps)} "
-                f"(total reward {self.total_reward:+g})"
-            )
+        total = f"total reward {self.total_reward:+g}"
+        if self.ending is Ending.GOAL:
+            text = f"reached the goal in {_steps(self.steps)} ({total})"
+        elif self.ending is Ending.SMALL_GOAL:
+            text = f"reached the small goal, not the goal, in {_steps(self.steps)} ({total})"
         elif self.terminated:
-            text = f"the episode ended after {_steps(self.steps)} without reaching the goal"
+            text = (
+                f"{self.ending.words} at {self.place(self.states[-1])} after "
+                f"{_steps(self.steps)} ({total}) without reaching the goal"
+            )
         elif self.loop and self.stochastic:
             return (
-                f"if every move went where it was aimed, the walk would be back at state "
-                f"{self.states[-1]} after {_steps(self.steps)}; on a slippery map a good policy "
-                "can count on slipping, so judge it by its success rate"
+                f"if every move went where it was aimed, the walk would be back at "
+                f"{self.place(self.states[-1])} after {_steps(self.steps)}; moves slip, so a "
+                "good policy can count on slipping: judge it by how often it arrives"
             )
         elif self.loop:
-            why = (
-                "with these rewards not finishing pays best"
-                if self.exact
-                else "train longer or explore more"
-            )
+            why = "; with these rewards not finishing pays best" if self.exact else ""
             text = (
-                f"the greedy policy loops after {_steps(self.steps)} (back at state "
-                f"{self.states[-1]}) and never reaches the goal: {why}"
+                f"goes round in a loop after {_steps(self.steps)} (back at "
+                f"{self.place(self.states[-1])}) and never reaches the goal{why}"
             )
         else:
             text = f"stopped at the step cap ({_steps(self.steps)}) without reaching the goal"
@@ -86,6 +95,7 @@ class Rollout:
             "events": self.events,
             "steps": self.steps,
             "total_reward": self.total_reward,
+            "ending": self.ending.label,
             "reached_goal": self.reached_goal,
             "loop": self.loop,
             "stochastic": self.stochastic,
@@ -119,7 +129,8 @@ def greedy_rollout(
     events: list[str] = []
     chosen: dict[int, int] = {}
     seen = {state}
-    terminated = reached_goal = loop = False
+    terminated = loop = False
+    ending = Ending.TIME_LIMIT
     while len(actions) < cap:
         if state not in chosen:
             candidates = np.flatnonzero(best[state])
@@ -137,7 +148,7 @@ def greedy_rollout(
         states.append(next_state)
         if mdp.terminated[state, action, k]:
             terminated = True
-            reached_goal = bool(mdp.goal[state, action, k])
+            ending = Ending(int(mdp.endings[state, action, k]))
             break
         if next_state in seen:
             loop = True
@@ -145,11 +156,7 @@ def greedy_rollout(
         seen.add(next_state)
         state = next_state
     stochastic = bool(np.any(mdp.prob.max(axis=2) < 1.0))
-    # Which goal the last move went to, when the model knows its map.
-    n_cols = len(mdp.rows[0]) if mdp.rows else 0
-    last = states[-1]
-    small = bool(reached_goal and n_cols and mdp.rows[last // n_cols][last % n_cols] == SMALL_GOAL)
     return Rollout(
-        states, actions, rewards, events, terminated, reached_goal, loop, stochastic, exact,
-        goal="small goal" if small else "goal",
+        states, actions, rewards, events, terminated, ending, loop, stochastic, exact,
+        mdp.shape, mdp.line,
     )

@@ -118,6 +118,8 @@ class _SubmissionRow(_Base):
     reached_goal: Mapped[bool] = mapped_column(Boolean)
     optimal: Mapped[bool] = mapped_column(Boolean)
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
+    ending: Mapped[str | None] = mapped_column(String(16), nullable=True)
+    """How the walk ended (an ``Ending`` label); null on rows stored before it was kept."""
 
 
 @dataclass(frozen=True)
@@ -172,6 +174,8 @@ class Submission:
     reached_goal: bool
     optimal: bool
     created_at: datetime
+    ending: str = ""
+    """How the walk ended: ``goal``, ``small_goal``, ``danger`` or ``time_limit``."""
 
 
 def _aware(moment: datetime) -> datetime:
@@ -443,6 +447,7 @@ class Store:
         steps: int,
         reached_goal: bool,
         optimal: bool,
+        ending: str = "",
     ) -> Submission:
         row = _SubmissionRow(
             student_id=student_id,
@@ -454,6 +459,7 @@ class Store:
             reached_goal=reached_goal,
             optimal=optimal,
             created_at=datetime.now(UTC),
+            ending=ending or ("goal" if reached_goal else None),
         )
         with self._write() as session:
             session.add(row)
@@ -504,4 +510,6 @@ def _submission(row: _SubmissionRow) -> Submission:
         bool(row.reached_goal),
         bool(row.optimal),
         _aware(row.created_at),
+        # Rows stored before endings were kept know only whether the goal was reached.
+        row.ending or ("goal" if row.reached_goal else ""),
     )

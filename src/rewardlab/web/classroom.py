@@ -142,6 +142,7 @@ def submission_out(saved: Any, name: str) -> dict[str, Any]:
         "total_return": saved.total_return,
         "steps": saved.steps,
         "reached_goal": saved.reached_goal,
+        "ending": saved.ending,
         "optimal": saved.optimal,
         "created_at": saved.created_at,
     }

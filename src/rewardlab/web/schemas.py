@@ -126,6 +126,9 @@ _BUDGET: dict[str, Any] = {
 """More than LONG_EPISODES_MAX_RUN episodes need a time limit of at most FULL_RUN_MAX_STEPS."""
 
 
+EndingLabel = Literal["time_limit", "goal", "small_goal", "danger"]
+"""How an episode ends (:class:`rewardlab.envs.mdp.Ending`); a success is the goal only."""
+
 class _Strict(BaseModel):
     # Strict, so that a field takes only the JSON type its schema names: true is not 1 and
     # "0.5" is not 0.5 (a number field still takes 1 as 1.0).
@@ -218,7 +221,10 @@ class RolloutOut(BaseModel):
     """The event label of each move (``move``, ``wall``, …)."""
     steps: int
     total_reward: float
+    ending: EndingLabel
+    """How the walk ended (``time_limit`` when it loops or reaches the step cap)."""
     reached_goal: bool
+    """It ended at the goal (a small goal is no success)."""
     loop: bool
     stochastic: bool
     """Moves can slip: the walk shows where each move is aimed, not a sure outcome."""
@@ -280,6 +286,16 @@ class TrainSeedsIn(TrainIn):
     seeds: Annotated[int, FIELDS["seeds"].field(), _AS_WHOLE] = 5
 
 
+class GreedyOut(BaseModel):
+    """The greedy policy measured as the run learned, exactly (no exploration): after
+    ``episodes[i]`` training episodes it earns ``returns[i]`` on average within the step cap
+    and ends in each way with ``chances[label][i]``."""
+
+    episodes: list[int]
+    returns: list[float]
+    chances: dict[EndingLabel, list[float]]
+
+
 class SeedRunOut(BaseModel):
     """One seed's run, as much of it as a mean ± band needs."""
 
@@ -287,8 +303,14 @@ class SeedRunOut(BaseModel):
     returns: list[float]
     success_rate: float
     """Of the greedy policy's test runs, the share that reached the goal."""
+    endings: dict[EndingLabel, float]
+    """Of the greedy policy's test runs, the share with each ending."""
     path_return: float
     """The greedy walk's total reward."""
+    path_ending: EndingLabel
+    """How the greedy walk ended."""
+    greedy: GreedyOut | None
+    """The greedy policy measured as the run learned."""
 
 
 class TrainSeedsOut(BaseModel):
@@ -320,6 +342,10 @@ class SubmissionOut(BaseModel):
     total_return: float
     steps: int
     reached_goal: bool
+    """The greedy walk ended at the goal (a small goal is no success)."""
+    ending: EndingLabel | Literal[""]
+    """How it ended (empty for a submission stored before endings were kept and that did
+    not reach the goal)."""
     optimal: bool
     created_at: datetime
 
@@ -363,8 +389,26 @@ class EvaluationOut(BaseModel):
 
     episodes: int
     success_rate: float
+    """The share that reached the goal (and only the goal)."""
     mean_return: float
     mean_length: float
+    endings: dict[EndingLabel, float]
+    """The share of episodes with each ending; they sum to 1."""
+
+
+class LateOut(BaseModel):
+    """How the last tenth of the training episodes ended (exploring as they trained)."""
+
+    episodes: int
+    endings: dict[EndingLabel, float]
+
+
+class DiagnosisOut(BaseModel):
+    """Why the greedy policy is (not) the best one, with the figures the text rests on."""
+
+    kind: Literal["optimal", "on-policy", "slippery", "more-episodes", "explore"]
+    text: str
+    figures: dict[str, Any]
 
 
 class TraceStepOut(BaseModel):
@@ -379,12 +423,41 @@ class TraceStepOut(BaseModel):
     terminated: bool
     old_q: float
     future: float
+    """The learner's future term (0 after a step that ends the episode; Monte Carlo has none
+    and keeps its return in ``target``)."""
     target: float
     new_q: float
     alpha: float
     gamma: float
+    epsilon: float
+    """The ε of the episode the update belongs to."""
+    choice: Literal["greedy", "random", "random_best"]
+    """How the move was chosen: a best move, a random one, or a random one that happened to
+    be a best move anyway."""
     explored: bool
+    """The move was a random one (``choice`` is ``random`` or ``random_best``)."""
+    best: list[int]
+    """The moves tied for best when the robot chose (empty when the table is not known)."""
+    best_value: float | None
+    next_action: int | None
+    """The next move the future values: SARSA's next move, Double Q's best next move."""
+    next_choice: Literal["greedy", "random", "random_best"] | None
+    """How SARSA chose that next move."""
+    table: Literal["A", "B"] | None
+    """The table a Double Q update changed."""
+    next_best: float | None
+    next_mean: float | None
+    """Expected SARSA's best and mean next Q-values, which its average is made of."""
     event: str
+    slipped: bool
+    went: str
+    """The direction the robot really moved (``""`` when it did not)."""
+    move: str
+    """How the robot chose its move, in words, with its cell as ``row r, column c``."""
+    result: str
+    """What the move did and the learner's future term, in its own terms."""
+    formula: str
+    """The update's arithmetic, e.g. ``Q(s,a) ← 0.00 + 0.1 × (−1 + 0.9 × 0.00 − 0.00) = −0.10``."""
 
 
 class TrainOut(BaseModel):
@@ -413,13 +486,21 @@ class TrainOut(BaseModel):
     lengths: list[int]
     epsilons: list[float]
     successes: list[bool]
+    """Whether each episode reached the goal."""
+    endings: list[EndingLabel]
+    """How each episode ended."""
     explored: list[int]
+    """How many moves of each episode were random ones."""
     path: list[int]
-    """The states the greedy walk visits, from the start."""
+    """The states the greedy walk visits, from the start (0-based state indices,
+    ``row * n_cols + column`` counted from 0)."""
     rollout: RolloutOut
     evaluation: EvaluationOut
     success_rate: float
     optimal: bool | None
+    late: LateOut
+    greedy: GreedyOut | None
+    diagnosis: DiagnosisOut | None
     trace: list[TraceStepOut]
 
 
@@ -613,6 +694,8 @@ class LearnerOut(BaseModel):
     summary: str
     target: str
     reference: str
+    future_words: str
+    """How an update's future term is said for this learner (the trace records' words)."""
     aliases: list[str]
     options: list[str]
     needs_model: bool
@@ -626,8 +709,12 @@ class MetaOut(BaseModel):
     schedules: list[str]
     events: dict[str, str]
     """Per event label, the library's words for it (``wall`` → "hit the wall")."""
+    endings: dict[EndingLabel, str]
+    """How an episode can end, in words (``small_goal`` → "reached the small goal")."""
     slip_prefix: str
     """Put before an event's words when the move slipped."""
+    restart_suffix: str
+    """Put after a danger step's words when danger sends the robot back to the start."""
     marks: MarksOut
     default_trace: int
     """Single updates a training run records unless asked for another number."""

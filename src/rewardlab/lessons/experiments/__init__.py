@@ -2,9 +2,11 @@
 and two of Sutton & Barto's classics (the cliff walk, maximization bias).
 
 Each one trains with :func:`rewardlab.train` over several seeds, so its two-line
-conclusion describes many runs, and draws a figure of the learning curves and the key
-measure. Run one with ``EXPERIMENTS["shaping"].run(seeds=10)`` or
-``rewardlab experiment shaping``.
+conclusion describes many runs: every figure it states comes with its 95 % interval over
+the seeds, and a comparison whose interval contains 0 is said to show no clear difference
+(:mod:`.stats`). Each draws a figure of the learning curves and the measures the
+conclusion leans on, with those intervals as error bars. Run one with
+``EXPERIMENTS["shaping"].run(seeds=10)`` or ``rewardlab experiment shaping``.
 
 Adding an experiment is one import and one entry below. Write a module in this folder
 that builds an :class:`Experiment` (importing from :mod:`.base`, never from this package,

@@ -16,7 +16,8 @@ import numpy as np
 
 from rewardlab.agents.learners import LEARNERS
 from rewardlab.envs.maps import load_map
-from rewardlab.lessons.experiments.base import Arm, Experiment, ExperimentResult, run_arm
+from rewardlab.lessons.experiments.base import Arm, Experiment, ExperimentResult, Stated, run_arm
+from rewardlab.lessons.experiments.stats import LEVEL, said
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -24,19 +25,26 @@ if TYPE_CHECKING:
     from rewardlab.agents.result import TrainResult
 
 SETTINGS: dict[str, Any] = {"alpha": 0.5, "gamma": 1.0, "epsilon": 0.1}
+EDGE_STEPS = 13
+"""The shortest route: up from the start, 11 cells along the cliff's edge, down to the goal."""
 
 
-def _measure(result: TrainResult) -> dict[str, float]:
+def _measure(result: TrainResult) -> dict[str, float | bool]:
     path = result.path
     assert path is not None
-    late = result.returns[len(result.returns) // 5 :]
+    late = result.returns[_after(len(result.returns)) :]
     return {
         "online_return": float(np.mean(late)),
-        "path_reaches_goal": float(path.reached_goal),
+        "path_reaches_goal": path.reached_goal,
         # A greedy path that loops says nothing about the route's length: NaN, left out.
         "goal_path_steps": float(path.steps) if path.reached_goal else math.nan,
-        "edge_path": float(path.reached_goal and path.steps == 13),
+        "edge_path": path.reached_goal and path.steps == EDGE_STEPS,
     }
+
+
+def _after(episodes: int) -> int:
+    """The online return is measured after the first fifth of training."""
+    return episodes // 5
 
 
 def _goal_paths(arm: Arm) -> dict[str, Any]:
@@ -63,12 +71,19 @@ class CliffResult(ExperimentResult):
 
         fig = Figure(figsize=(12, 7), layout="constrained")
         curves, grid = fig.subplots(2, 1, height_ratios=(3, 2))
+        start = _after(self.arms[0].returns.shape[1])
         for arm in self.arms:
-            draw_band(curves, arm.returns, label=arm.label, window=10)
+            online = said(arm.interval("online_return"), style="signed", digits=1, named=False)
+            label = f"{arm.label}: {online} after episode {start}"
+            draw_band(curves, arm.returns, label=label, window=10)
+        curves.axvline(start, color="grey", linestyle=":", linewidth=1)
         curves.set_ylim(-110, 0)
         curves.set_xlabel("episode")
         curves.set_ylabel("sum of rewards during the episode")
-        curves.set_title(f"Online return, mean ± 1 s.d. over {len(self.seeds)} seeds (ε = 0.1)")
+        curves.set_title(
+            f"Online return (ε = 0.1), mean ± 1 s.d. over {len(self.seeds)} seeds; "
+            f"legend: mean after episode {start}, {LEVEL}"
+        )
         curves.grid(alpha=0.3)
         curves.legend(loc="lower right")
         rows, cols = 4, 12
@@ -118,20 +133,7 @@ def _cliff_walk(seeds: list[int], episodes: int) -> CliffResult:
         assert path is not None
         paths[label] = path.states
     goal_paths = {arm.label: _goal_paths(arm) for arm in arms}
-    safe = goal_paths[sarsa.label]
-    safe_steps = safe["mean_steps_of_those"]
-    conclusion = (
-        "Online return after the first fifth of training: "
-        f"SARSA {sarsa.mean('online_return'):+.1f}, Q-learning "
-        f"{q_learning.mean('online_return'):+.1f} (the book's figure: about −25 vs −50); "
-        f"Q-learning's greedy path is the 13-step edge in "
-        f"{q_learning.mean('edge_path'):.0%} of seeds; SARSA's reaches the goal in "
-        f"{safe['paths_reaching_goal']} of {safe['seeds']} seeds"
-        + (f", in {safe_steps:.1f} steps on average" if safe_steps is not None else "")
-        + " (the others loop).\n"
-        "Off-policy Q-learning learns the best path but pays for exploring next to the cliff; "
-        "on-policy SARSA learns a path that is safe while it still explores."
-    )
+    conclusion, findings = cliff_walk_conclusion(q_learning, sarsa)
     return CliffResult(
         "cliff-walk",
         "Cliff walk: SARSA vs Q-learning (Sutton & Barto, Example 6.6)",
@@ -141,9 +143,49 @@ def _cliff_walk(seeds: list[int], episodes: int) -> CliffResult:
         "mean online return (episodes after the first fifth)",
         conclusion,
         {"map": "cliff", **settings},
-        {"greedy_paths": goal_paths},
+        {**findings, "greedy_paths": goal_paths},
         paths=paths,
     )
+
+
+def cliff_walk_conclusion(q_learning: Arm, sarsa: Arm) -> tuple[str, dict[str, Any]]:
+    """The two lines and their findings, from the Q-learning and the SARSA arm."""
+    stated = Stated()
+    n = len(sarsa.per_seed["path_reaches_goal"])
+
+    def online(arm: Arm) -> str:
+        return stated.figure(arm, "online_return", style="signed", digits=1)
+
+    finding = (
+        "Online return after the first fifth of training (the book's figure: about −25 vs "
+        f"−50): SARSA {online(sarsa)}, Q-learning {online(q_learning)}, "
+        + stated.versus(
+            sarsa,
+            q_learning,
+            "online_return",
+            digits=1,
+            more="higher for SARSA",
+            less="lower for SARSA",
+        )
+        + f"; Q-learning's greedy path is the {EDGE_STEPS}-step edge in "
+        f"{stated.figure(q_learning, 'edge_path', after=f' of {n} seeds')}, SARSA's reaches the "
+        f"goal in {stated.figure(sarsa, 'path_reaches_goal')}"
+    )
+    reached = sarsa.interval("goal_path_steps").n
+    if reached:
+        steps = stated.figure(sarsa, "goal_path_steps", digits=1, after=" steps")
+        finding += f", in {steps} on average"
+    if reached == 0:
+        finding += " (they loop)."
+    elif reached < n:
+        finding += " (the others loop)."
+    else:
+        finding += "."
+    correction = (
+        "Off-policy Q-learning learns the best path but pays for exploring next to the cliff; "
+        "on-policy SARSA learns a path that is safe while it still explores."
+    )
+    return f"{finding}\n{correction}", stated.findings
 
 
 CLIFF_WALK = Experiment(

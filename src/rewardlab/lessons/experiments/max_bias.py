@@ -21,7 +21,9 @@ import numpy as np
 
 from rewardlab.agents.learners import LEARNERS
 from rewardlab.envs.mdp import TabularMDP
-from rewardlab.lessons.experiments.base import Arm, Experiment, ExperimentResult
+from rewardlab.envs.numbers import percent
+from rewardlab.lessons.experiments.base import Arm, Experiment, ExperimentResult, Stated
+from rewardlab.lessons.experiments.stats import LEVEL, said
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -73,7 +75,10 @@ class BiasResult(ExperimentResult):
         axes = fig.subplots()
         for arm in self.arms:
             episodes = np.arange(1, arm.returns.shape[1] + 1)
-            axes.plot(episodes, 100 * arm.returns.mean(axis=0), lw=2, label=arm.label)
+            early = said(arm.interval("early_left"), style="share", named=False)
+            label = f"{arm.label}: {early} in episodes 1–{EARLY}"
+            axes.plot(episodes, 100 * arm.returns.mean(axis=0), lw=2, label=label)
+        axes.axvspan(0.5, EARLY + 0.5, color="grey", alpha=0.1)
         axes.axhline(
             100 * SETTINGS["epsilon"] / N_ACTIONS,
             color="k",
@@ -83,7 +88,11 @@ class BiasResult(ExperimentResult):
         )
         axes.set_xlabel("episode")
         axes.set_ylabel("% of runs going left from A")
-        axes.set_title(f"Mean over {len(self.seeds)} runs (α 0.1, ε 0.1, γ 1)")
+        axes.set_title(
+            f"Mean over {len(self.seeds)} runs (α 0.1, ε 0.1, γ 1)\nlegend: the share of left "
+            f"moves in the shaded first {EARLY} episodes, with its {LEVEL} over runs",
+            fontsize=10,
+        )
         axes.set_ylim(0, 100)
         axes.grid(alpha=0.3)
         axes.legend()
@@ -107,22 +116,13 @@ def _run(seeds: list[int], episodes: int) -> BiasResult:
         )
         early = went_left[:, :EARLY].mean(axis=1)
         late = went_left[:, -EARLY:].mean(axis=1)
+        # Per seed, the share of its episodes that went left: a number, averaged over seeds.
         arms.append(
             Arm(label, went_left, {"early_left": early.tolist(), "late_left": late.tolist()})
         )
     q_learning, double_q = arms
     n_actions = mdp.n_actions
-    # Knowing the true values, ε-greedy goes left only when it explores and draws left.
-    optimal_left = SETTINGS["epsilon"] / n_actions
-    conclusion = (
-        f"Over the first {EARLY} episodes Q-learning goes left {q_learning.mean('early_left'):.0%} "
-        f"of the time, Double Q-learning {double_q.mean('early_left'):.0%} (knowing the true "
-        f"values: {optimal_left:.0%}, not the book's 5%, because A has {n_actions} actions "
-        f"here, one of them left, where the book's A has 2); by the last {EARLY} they go left "
-        f"{q_learning.mean('late_left'):.0%} and {double_q.mean('late_left'):.0%}.\n"
-        "Taking the max of noisy estimates overrates the noisy branch; valuing each table's "
-        "choice with the other table removes the bias."
-    )
+    conclusion, findings = max_bias_conclusion(q_learning, double_q, n_actions=n_actions)
     return BiasResult(
         "max-bias",
         "Maximization bias: Q-learning vs Double Q-learning (Sutton & Barto, Example 6.7)",
@@ -132,12 +132,44 @@ def _run(seeds: list[int], episodes: int) -> BiasResult:
         f"share of left moves in the first {EARLY} episodes",
         conclusion,
         {"episodes": episodes, **SETTINGS},
-        {
-            "actions_in_a": n_actions,
-            "optimal_left_rate": optimal_left,
-            "book_optimal_left_rate": SETTINGS["epsilon"] / 2,
-        },
+        findings,
     )
+
+
+def max_bias_conclusion(
+    q_learning: Arm, double_q: Arm, *, n_actions: int
+) -> tuple[str, dict[str, Any]]:
+    """The two lines and their findings, from the Q-learning and the Double Q-learning arm
+    on an A with ``n_actions`` actions."""
+    stated = Stated()
+    # Knowing the true values, ε-greedy goes left only when it explores and draws left.
+    optimal_left = SETTINGS["epsilon"] / n_actions
+    book_left = SETTINGS["epsilon"] / 2
+
+    def left(arm: Arm, measure: str, after: str = "") -> str:
+        return stated.figure(arm, measure, style="share", after=after)
+
+    finding = (
+        f"Over the first {EARLY} episodes Q-learning goes left "
+        f"{left(q_learning, 'early_left', ' of the time')} and Double Q-learning "
+        f"{left(double_q, 'early_left')}, "
+        + stated.versus(double_q, q_learning, "early_left", style="share", less="fewer")
+        + f"; knowing the true values it would be {percent(optimal_left)}, not the book's "
+        f"{percent(book_left)}, because A has {n_actions} actions here, one of them left, "
+        f"where the book's A has 2. By the last {EARLY} they go left "
+        f"{left(q_learning, 'late_left')} and {left(double_q, 'late_left')}."
+    )
+    correction = (
+        "Taking the max of noisy estimates overrates the noisy branch; valuing each table's "
+        "choice with the other table removes the bias."
+    )
+    findings = {
+        **stated.findings,
+        "actions_in_a": n_actions,
+        "optimal_left_rate": optimal_left,
+        "book_optimal_left_rate": book_left,
+    }
+    return f"{finding}\n{correction}", findings
 
 
 MAX_BIAS = Experiment(

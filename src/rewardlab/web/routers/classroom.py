@@ -86,6 +86,7 @@ async def submit(
         int(rollout.get("steps", 0)),
         bool(rollout.get("reached_goal", False)),
         bool(result.get("optimal")),
+        str(rollout.get("ending", "")),
     )
     return submission_out(saved, student.name)
 

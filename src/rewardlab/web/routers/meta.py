@@ -9,7 +9,7 @@ from fastapi import APIRouter
 from rewardlab import limits
 from rewardlab.agents.config import SCHEDULES
 from rewardlab.agents.learners import LEARNERS
-from rewardlab.envs.mdp import SLIP_PREFIX, Event
+from rewardlab.envs.mdp import RESTART_SUFFIX, SLIP_PREFIX, Ending, Event
 from rewardlab.limits import DEFAULT_TRACE
 from rewardlab.web.fields import FIELDS
 from rewardlab.web.routers.quiz import marks
@@ -38,7 +38,9 @@ def meta() -> dict[str, Any]:
         "algorithms": [learner.to_dict() for learner in LEARNERS.values()],
         "schedules": list(SCHEDULES),
         "events": {event.label: event.message for event in Event},
+        "endings": {ending.label: ending.words for ending in Ending},
         "slip_prefix": SLIP_PREFIX,
+        "restart_suffix": RESTART_SUFFIX,
         "marks": marks(),
         "default_trace": DEFAULT_TRACE,
     }

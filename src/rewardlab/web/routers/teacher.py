@@ -190,6 +190,7 @@ CSV_COLUMNS = (
     "return",
     "steps",
     "reached_goal",
+    "ending",
     "optimal",
 )
 
@@ -219,6 +220,7 @@ def export(store: StoreDep) -> Response:
                 top.get("total_return", ""),
                 top.get("steps", ""),
                 top.get("reached_goal", ""),
+                top.get("ending", ""),
                 top.get("optimal", ""),
             ]
         )

@@ -83,7 +83,10 @@ def _seeds(spec: TrainSeedsIn, job: Job) -> dict[str, Any]:
                 "seed": seed,
                 "returns": summary["returns"],
                 "success_rate": summary["evaluation"]["success_rate"],
+                "endings": summary["evaluation"]["endings"],
                 "path_return": summary["rollout"]["total_reward"],
+                "path_ending": summary["rollout"]["ending"],
+                "greedy": summary["greedy"],
             }
         )
     payload: dict[str, Any] = jsonable(

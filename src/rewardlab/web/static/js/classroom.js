@@ -2,6 +2,7 @@
 // in the mini project ("Robot Path Learner"). Outside classroom mode it shows nothing.
 
 import { api, ApiError } from "./api.js";
+import { reward as formatReward } from "./format.js";
 
 function element(tag, props = {}, ...children) {
   const node = Object.assign(document.createElement(tag), props);
@@ -71,9 +72,13 @@ function signedIn(bar, student, meta) {
     result.textContent = "Training your robot on the class map…";
     try {
       const sent = await api("/api/class/submit", { algo: learner.value, episodes: Number(episodes.value) });
-      const goal = sent.reached_goal ? "reached the goal" : "did not reach the goal";
+      // The store's label of how the walk ended: a small goal is said, and is no success.
+      const where = { small_goal: "at the small goal", danger: "in danger", time_limit: "at the time limit" };
+      const goal = sent.reached_goal
+        ? "reached the goal"
+        : `did not reach the goal (its walk ended ${where[sent.ending] ?? "elsewhere"})`;
       const best = sent.optimal ? "the best possible route" : "not yet the best route";
-      result.textContent = `Handed in: on ${sent.map} your robot ${goal} in ${sent.steps} steps with return ${sent.total_return} (${best}).`;
+      result.textContent = `Handed in: on ${sent.map} your robot ${goal} in ${sent.steps} steps with return ${formatReward(sent.total_return)} (${best}).`;
     } catch (error) {
       result.textContent = error.message;
     }

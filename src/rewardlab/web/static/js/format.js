@@ -31,8 +31,13 @@ export function reward(number) {
   return number > 0 && Number(text.replace(MINUS, "-")) !== 0 ? `+${text}` : text;
 }
 
-/** A share as a whole percentage: "67%". */
+/**
+ * A share as a whole percentage: "67%"; never "0%" for something that happened nor "100%"
+ * for something that did not always ("under 1%", "over 99%"), as the library writes it.
+ */
 export function percent(share) {
+  if (share > 0 && share < 0.005) return "under 1%";
+  if (share < 1 && 1 - share < 0.005) return "over 99%";
   return `${Math.round(share * 100)}%`;
 }
 

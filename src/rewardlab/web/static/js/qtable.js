@@ -43,7 +43,7 @@ export function drawQTable(box, world, result) {
     th.scope = "row";
     const { row: r, col: c } = world.position(state);
     th.textContent = `r${r + 1} c${c + 1}${MARKS[world.cell(state)] ?? ""}`;
-    th.title = `state ${state}: row ${r + 1}, column ${c + 1}${world.terminal[state] ? " (ends the episode)" : ""}`;
+    th.title = `row ${r + 1}, column ${c + 1}${world.terminal[state] ? " (ends the episode)" : ""}`;
     row.append(th);
     values.forEach((number, action) => {
       const cell = row.insertCell();

@@ -5,14 +5,24 @@ import { mountControls } from "./controls.js";
 import { drawGrid } from "./gridview.js";
 import { RewardGraph } from "./graph.js";
 import { recordManual } from "./state.js";
-import { World, describe, direction } from "./world.js";
+import { World, describe, direction, ending } from "./world.js";
 import { reward as formatReward, typeset } from "./format.js";
 
 const DESIGN = "design";
 const KEYS = { ArrowUp: "up", ArrowDown: "down", ArrowLeft: "left", ArrowRight: "right" };
+/** Where danger sends the robot on a map whose rule is "restart" (the cliff). */
+const SENT_BACK = "back to the start";
+/** What happens after a step into danger, by the map's rule. */
+const AFTER_DANGER = { continue: "the robot carries on", end: "the episode ends", restart: `the robot goes ${SENT_BACK}` };
+
+/** "1 move", "8 moves". */
+function moves(n) {
+  return `${n} move${n === 1 ? "" : "s"}`;
+}
 
 export class Simulator {
-  /** `words`: GET /api/meta, whose event words and slip prefix describe each move. */
+  /** `words`: GET /api/meta, whose event words and slip prefix describe each move, and whose
+   * ending words say how an episode ended. */
   constructor(root, words) {
     this.root = root;
     this.words = words;
@@ -90,7 +100,8 @@ export class Simulator {
     this.draw();
   }
 
-  /** `cue`: what the last move did to the robot's cell ({kind: "wall" | "danger" | "goal", move}). */
+  /** `cue`: what the last move did to the robot's cell ({kind: "wall" | "danger" | "goal", move});
+   * the small goal glows like the goal. */
   draw(cue = null) {
     drawGrid(this.gridBox, this.world, {
       robot: this.state,
@@ -123,21 +134,26 @@ export class Simulator {
     this.current.textContent = formatReward(outcome.reward);
     this.total.textContent = formatReward(this.totalReward);
     this.moves.textContent = `${this.count}`;
-    this.graph.add(this.count, outcome.reward, `${name}, ${outcome.event}`);
+    // A bar's label names what happened beyond the move itself: "up, hit the wall".
+    this.graph.add(this.count, outcome.reward, outcome.event === "move" ? name : `${name}, ${this.words.events[outcome.event] ?? outcome.event}`);
     // On a slip the robot went elsewhere than asked: name the way it really went.
     const went = outcome.slipped ? direction(this.world, from, outcome.nextState) : name;
     let text = typeset(describe(outcome, this.words, went));
-    if (outcome.terminated) {
+    // The cliff's danger does not end the episode: it sends the robot back to the start.
+    if (outcome.event === "danger" && !outcome.terminated && this.world.danger === "restart") text += `, ${SENT_BACK}`;
+    if (outcome.terminated || this.count >= this.world.max_steps) {
       this.finished = true;
-      text += `. Total ${formatReward(this.totalReward)} in ${this.count} moves. Press Reset to play again.`;
-      // A design may share a built-in map's name; only built-in maps are compared with the trainer.
-      recordManual(this.designed ? `${DESIGN}:${this.world.name}` : this.world.name, this.totalReward);
-    } else if (this.count >= this.world.max_steps) {
-      this.finished = true;
-      text += `. Out of time after ${this.count} moves: press Reset.`;
+      // The goal's and the small goal's event already say how the episode ended; an ending
+      // danger cell's ("entered danger") and the time limit do not.
+      const said = this.words.endings[outcome.terminated ? ending(outcome, this.words) : "time_limit"];
+      const how = !said || said === this.words.events[outcome.event] ? "" : ` The episode ${said}.`;
+      text += `.${how} Total ${formatReward(this.totalReward)} in ${moves(this.count)}. Press Reset to play again.`;
+      // A design may share a built-in map's name; only built-in maps are compared with the
+      // trainer. An episode the time limit cut off is not a finished one.
+      if (outcome.terminated) recordManual(this.designed ? `${DESIGN}:${this.world.name}` : this.world.name, this.totalReward);
     }
     this.message.textContent = text;
-    const cue = { wall: "wall", danger: "danger", goal: "goal" }[outcome.event];
+    const cue = { wall: "wall", danger: "danger", goal: "goal", small_goal: "goal" }[outcome.event];
     this.draw(cue ? { kind: cue, move: went } : null);
   }
 }
@@ -146,7 +162,7 @@ export class Simulator {
 export function rulesLine(tables) {
   const r = tables.rewards;
   const hasSmallGoal = tables.rows.some((row) => row.includes("g"));
-  const danger = { continue: "the robot carries on", end: "the episode ends", restart: "the robot goes back to the start" }[tables.danger];
+  const danger = AFTER_DANGER[tables.danger];
   const parts = [
     `Rewards: goal ${formatReward(r.goal)}`,
     ...(hasSmallGoal ? [`small goal ${formatReward(r.small_goal)}`] : []),

@@ -1,22 +1,24 @@
-// The update stepper (8.8): one Q-learning update at a time, with its arithmetic, the cell it
-// changes ringed on a grid of the table as it stood then, and that cell's Q-row. Any
-// episode of the run can be opened: the server trains the same run again (same seed, same
-// bytes) and records that episode's updates, with the table just before them, so the page
-// can replay them exactly. Ties are named as ties.
+// The update stepper (8.8): one update of the run's learner at a time, said in that
+// learner's own terms (Q-learning's best next value, SARSA's next move, Expected SARSA's
+// weighted average, Double Q's other table, Monte Carlo's return), with its arithmetic, the
+// cell it changes ringed on a grid of the table as it stood then, and that cell's Q-row. The
+// sentences are the library's (each trace record's `move`, `result` and `formula`): the page
+// only lays them out. Any episode of the run can be opened: the server trains the same run
+// again (same seed, same bytes) and records that episode's updates, with the table just
+// before them, so the page can replay them exactly.
 
 import { api } from "./api.js";
 import { drawGrid } from "./gridview.js";
-import { reward as formatReward, value as formatValue, typeset } from "./format.js";
+import { value as formatValue, typeset } from "./format.js";
 
-const SAME = 1e-12;
-
-function num(number) {
-  // A reward inside the arithmetic: "−1", "10", "2.25" (no "+" inside brackets).
-  return formatReward(number).replace(/^\+/, "");
-}
-
-function setting(number) {
-  return `${+Number(number).toPrecision(6)}`;
+/**
+ * Every action of `row` whose value equals its best: the learner's own tie rule (its kernel
+ * compares exactly), so for a learner that chooses on the table being replayed these are
+ * the ties its trace records as `best`.
+ */
+function tiedBest(row) {
+  const best = Math.max(...row);
+  return row.map((v, a) => (v === best ? a : -1)).filter((a) => a >= 0);
 }
 
 export class Stepper {
@@ -83,8 +85,11 @@ export class Stepper {
     const nActions = this.world.action_names.length;
     const fresh = () => Array.from({ length: this.world.nStates }, () => Array(nActions).fill(this.result.config.q_init));
     this.startQ = startQ ?? (from === 0 ? fresh() : null);
-    // A learner with two tables (Double Q) updates one of them at a time: its trace cannot
-    // be replayed on one table. Replay it once and keep the table only if every step agrees.
+    // A learner with two tables (Double Q) updates one of them at a time, and each record
+    // names which: its trace cannot be replayed on one table (early on the replay can agree
+    // by luck, both tables being all q_init). Any other trace is replayed once, and the
+    // table kept only if every step agrees.
+    if (trace.some((t) => t.table)) this.startQ = null;
     if (this.startQ) {
       const q = this.startQ.map((row) => [...row]);
       const agrees = trace.every((t) => {
@@ -131,51 +136,30 @@ export class Stepper {
     }
     this.index = Math.max(0, Math.min(index, trace.length - 1));
     const t = trace[this.index];
-    const names = this.world.action_names;
-    const arrows = this.world.arrows ?? names;
-    const where = (state) => {
-      const { row, col } = this.world.position(state);
-      return `row ${row + 1}, column ${col + 1}`;
-    };
+    const arrows = this.world.arrows ?? this.world.action_names;
     const q = this.tableBefore(this.index);
     const row = q ? q[t.state] : null;
-    let choice;
-    if (t.explored) {
-      choice = `explored: it tried a random move, ${names[t.action]}`;
-    } else if (row) {
-      const best = Math.max(...row);
-      const tied = row.map((v, a) => (Math.abs(v - best) < SAME ? a : -1)).filter((a) => a >= 0);
-      choice = tied.length > 1
-        ? `had a tie: ${tied.map((a) => names[a]).join(", ")} were all its best at ${formatValue(best)}, so it picked one of them at random, ${names[t.action]}`
-        : `exploited: it took its best-known move, ${names[t.action]} (Q = ${formatValue(best)})`;
-    } else {
-      choice = `exploited: it took its best-known move, ${names[t.action]}`;
-    }
-    // A negative number after "×" or "−" goes in brackets: "0.9 × (−0.96) − (−1.04)".
-    const term = (number) => (number < 0 && formatValue(number).startsWith("−") ? `(${formatValue(number)})` : formatValue(number));
-    const future = t.terminated
-      ? `(${num(t.reward)} − ${term(t.old_q)})`
-      : `(${num(t.reward)} + ${setting(t.gamma)} × ${term(t.future)} − ${term(t.old_q)})`;
-    const lines = [
-      `Update ${this.index + 1} of ${trace.length} · episode ${t.episode + 1} of ${this.result.episodes}, move ${t.step + 1}`,
-      `In ${where(t.state)} the robot ${choice}.`,
-      `It got ${formatReward(t.reward)} (${t.event}) and landed in ${where(t.next_state)}${t.terminated ? ", which ends the episode, so there is no future term" : `, where its best Q-value is ${formatValue(t.future)}`}.`,
-    ];
-    const paragraphs = lines.map((text, i) => Object.assign(document.createElement("p"), { textContent: text, className: i ? "" : "trace-head" }));
-    const formula = document.createElement("p");
-    formula.className = "formula small";
+    const learner = this.trainer.learners.get(this.result.algo)?.label ?? this.result.algo;
+    const head = `${learner} update ${this.index + 1} of ${trace.length} · episode ${t.episode + 1} of ${this.result.episodes}, move ${t.step + 1}`;
+    const paragraph = (text, className = "") => Object.assign(document.createElement("p"), { textContent: text, className });
+    const formula = paragraph(typeset(t.formula), "formula small");
     formula.dataset.testid = "trace-formula";
-    formula.textContent = `Q(s,a) ← ${formatValue(t.old_q)} + ${setting(t.alpha)} × ${future} = ${formatValue(t.new_q)}`;
-    const parts = [...paragraphs, formula];
+    const parts = [paragraph(head, "trace-head"), paragraph(typeset(t.move)), paragraph(typeset(t.result)), formula];
+    for (const [node, testid] of [[parts[1], "trace-move"], [parts[2], "trace-result"]]) node.dataset.testid = testid;
+    // SARSA picks its next move before it updates the last one, and Monte Carlo picks every
+    // move before its end-of-episode updates: the record's ties are then those of an earlier
+    // table than the one shown, which is said rather than left to look like a contradiction.
+    const ties = row ? tiedBest(row) : null;
+    if (row && (t.best_value !== Math.max(...row) || t.best.join() !== ties.join())) {
+      const earlier = paragraph("It chose this move earlier, before the updates since then changed this cell's row: the grid and the row below show the table just before this update, not the one it chose on.", "note small");
+      earlier.dataset.testid = "trace-earlier";
+      parts.splice(3, 0, earlier);
+    }
     if (row) parts.push(this.qRow(row, t, arrows));
     this.view.replaceChildren(...parts);
     if (q) {
       const values = q.map((r) => Math.max(...r));
-      const ties = q.map((r, s) => {
-        if (this.world.blocked[s] || this.world.terminal[s]) return [];
-        const best = Math.max(...r);
-        return r.map((v, a) => (Math.abs(v - best) < SAME ? a : -1)).filter((a) => a >= 0);
-      });
+      const ties = q.map((r, s) => (this.world.blocked[s] || this.world.terminal[s] ? [] : tiedBest(r)));
       drawGrid(this.grid, this.world, {
         robot: t.state, values, ties, highlight: t.state, maxCell: 56,
         label: `The Q-table as it stood before update ${this.index + 1}: the robot's cell is ringed`,

@@ -45,6 +45,11 @@ function yesNo(value) {
   return value ? "yes" : "no";
 }
 
+/** How a robot's walk ended, by the store's label: "goal", "small goal", "time limit". */
+function ending(submission) {
+  return (submission.ending || (submission.reached_goal ? "goal" : "")).replace("_", " ");
+}
+
 function fill(testid, rows, empty) {
   const body = document.querySelector(`[data-testid=${testid}] tbody`);
   if (!rows.length) {
@@ -108,7 +113,7 @@ function show(data) {
     s.submission ? yesNo(s.submission.optimal) : null,
   ])), "Nobody has joined yet.");
   fill("teacher-submissions", data.submissions.map((s) => row([
-    s.student, s.map, s.algo, s.episodes, s.total_return, s.steps, yesNo(s.reached_goal), yesNo(s.optimal),
+    s.student, s.map, s.algo, s.episodes, s.total_return, s.steps, ending(s), yesNo(s.optimal),
   ])), "No robots handed in yet.");
   fill("teacher-designs", data.designs.map((d) => row([
     d.name, d.owner, yesNo(d.shared), designActions(d),

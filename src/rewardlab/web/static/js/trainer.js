@@ -6,11 +6,11 @@
 // run's mean and spread.
 
 import { ApiError, api } from "./api.js";
-import { COLOURS, drawChart, movingAverage, windowFor } from "./chart.js";
+import { COLOURS, GREEDY_WORDS, TRAINING_WORDS, drawChart, movingAverage, windowFor } from "./chart.js";
 import { drawGrid } from "./gridview.js";
 import { events, manualBest } from "./state.js";
 import { World } from "./world.js";
-import { fixed, percent, reward as formatReward, signedValue, typeset, value as formatValue } from "./format.js";
+import { percent, reward as formatReward, signedValue, typeset, value as formatValue } from "./format.js";
 import { Stepper } from "./stepper.js";
 import { drawQTable } from "./qtable.js";
 
@@ -57,15 +57,36 @@ function count(n, word) {
   return `${n} ${word}${n === 1 ? "" : "s"}`;
 }
 
+/** "a", "a and b", "a, b and c". */
+function listed(words) {
+  return words.length < 2 ? words.join("") : `${words.slice(0, -1).join(", ")} and ${words.at(-1)}`;
+}
+
+/**
+ * The seeds' greedy policies as they learned, averaged: null unless every seed measured its
+ * policy, and at the same points.
+ */
+function meanGreedy(runs) {
+  const first = runs[0]?.greedy;
+  const same = first && runs.every((one) => one.greedy && one.greedy.episodes.join() === first.episodes.join());
+  if (!same) return null;
+  const returns = first.returns.map((_, i) => runs.reduce((sum, one) => sum + one.greedy.returns[i], 0) / runs.length);
+  return { episodes: first.episodes, returns };
+}
+
 /** A setting as a person writes it: 0.1, not 0.10000000000000001. */
 function setting(number) {
   return `${+Number(number).toPrecision(6)}`;
 }
 
 export class Trainer {
-  /** `meta`: GET /api/meta, for the learner table, the schedules, the trace and the limits. */
+  /**
+   * `meta`: GET /api/meta, for the learner table, the schedules, the trace, the limits and
+   * the words for how episodes end.
+   */
   constructor(root, meta) {
     this.root = root;
+    this.words = meta;
     this.form = root.querySelector("#train-form");
     this.picker = root.querySelector("#train-map");
     this.status = root.querySelector("#train-status");
@@ -102,7 +123,15 @@ export class Trainer {
     }
     qtable.addEventListener("pointerleave", () => this.point(null));
     this.gridBox.addEventListener("pointerleave", () => this.point(null));
-    new ResizeObserver(() => this.drawCurves()).observe(root.querySelector("#train-curve"));
+    // Redraw the chart for a new width only: its read-out growing a line taller must not
+    // redraw it (which would put the read-out back to its hint, and lose the reader's place).
+    let curveWidth = null;
+    new ResizeObserver(([entry]) => {
+      const width = Math.round(entry.contentRect.width);
+      if (width === curveWidth) return;
+      curveWidth = width;
+      this.drawCurves();
+    }).observe(root.querySelector("#train-curve"));
   }
 
   /** Fill the algorithm and schedule pickers from the server's tables; the first is the default. */
@@ -238,6 +267,9 @@ export class Trainer {
       const design = this.currentDesign();
       // The seeds' runs record no single updates, whatever the body asks for.
       const body = { ...this.request(design), seeds };
+      const tables = design
+        ? await api("/api/maps/compile", design)
+        : await api(`/api/maps/${encodeURIComponent(body.map)}`);
       const result = await api("/api/train/seeds", body);
       const curves = result.runs.map((one) => movingAverage(one.returns, windowFor(one.returns.length)));
       const n = result.episodes;
@@ -246,13 +278,16 @@ export class Trainer {
       const run = this.keep({
         kind: "seeds", body, result, mapKey: this.mapKey(design), mapName: design ? design.name : body.map,
         mean, low: mean.map((m, i) => m - spread[i]), high: mean.map((m, i) => m + spread[i]),
+        greedy: meanGreedy(result.runs),
       });
-      const success = result.runs.map((one) => one.success_rate);
-      const finals = mean[n - 1];
+      const walks = result.runs.map((one) => formatReward(one.path_return));
+      const shares = Object.fromEntries(Object.keys(this.words.endings).map((label) => [
+        label, result.runs.reduce((sum, one) => sum + one.endings[label], 0) / result.runs.length,
+      ]));
       this.status.className = "status";
       this.status.textContent = `Trained ${count(seeds, "seed")} × ${count(n, "episode")} in ${result.seconds.toFixed(2)} s. `
-        + `The band is the mean ± 1 standard deviation of the seeds' averaged returns; the final average is ${fixed(finals, 1)}. `
-        + `Their greedy policies reached the goal in ${success.map(percent).join(", ")} of test runs.`;
+        + `The band is the mean ± 1 standard deviation of the seeds' averaged returns; at the end it averages ${formatReward(mean[n - 1])} (${TRAINING_WORDS}). `
+        + `Their greedy walks from the start earn ${listed(walks)}. In test runs following their policies, on average over the seeds, ${this.endingsSaid(shares, new World(tables))}.`;
       this.drawCurves(run.id);
     });
   }
@@ -306,12 +341,17 @@ export class Trainer {
     this.world = run.world;
     this.result = run.result;
     const result = this.result;
-    const { evaluation, rollout } = result;
-    const success = Math.round(evaluation.success_rate * 100);
-    const optimal = result.optimal === null ? "" : result.optimal ? " Its greedy policy is optimal (checked against value iteration)." : " Its greedy policy is not optimal yet: try more episodes or more exploration.";
+    const { evaluation, rollout, diagnosis } = result;
     this.status.className = "status ok";
     this.status.textContent = `Trained ${count(result.episodes, "episode")} of ${this.learners.get(result.algo).label} in ${result.seconds.toFixed(2)} s (${result.backend}). `
-      + `Its learned path: ${typeset(rollout.verdict)}. Following its policy, it reached the goal in ${success}% of ${evaluation.episodes} test runs.${optimal}`;
+      + `Its learned path: ${typeset(rollout.verdict)}. In ${evaluation.episodes} test runs following its policy, ${this.endingsSaid(evaluation.endings)}.`;
+    // Why the policy is (not) optimal, in the learner's words: a paragraph of its own.
+    if (diagnosis) {
+      const why = Object.assign(document.createElement("span"), { className: "diagnosis", textContent: typeset(diagnosis.text) });
+      why.dataset.testid = "train-diagnosis";
+      why.dataset.kind = diagnosis.kind;
+      this.status.append(" ", why);
+    }
     this.setResults(true);
     this.root.querySelector("#train-grid-title").textContent = `What run ${run.id} learned on “${run.mapName}”: the value of each cell and its best moves`;
     this.drawCurves();
@@ -321,6 +361,20 @@ export class Trainer {
     this.drawQTable();
     this.compare();
     this.stepper.use(this.world, result);
+  }
+
+  /**
+   * The shares of each ending in words, the goal first: "0% reached the goal and 100%
+   * reached the small goal". The goal is always said (it is the success), and so is every
+   * other way this world can end; the time limit when it happened.
+   */
+  endingsSaid(shares, world = this.world) {
+    const possible = world.endings(this.words);
+    const said = Object.keys(this.words.endings)
+      .sort((a, b) => (b === "goal") - (a === "goal") || (a === "time_limit") - (b === "time_limit"))
+      .filter((label) => label === "goal" || shares[label] > 0 || possible.has(label))
+      .map((label) => `${percent(shares[label] ?? 0)} ${this.words.endings[label]}`);
+    return listed(said);
   }
 
   /** The grid for the shown run: `robot` where it stands, `trail` the states it walked. */
@@ -336,8 +390,8 @@ export class Trainer {
     const box = this.root.querySelector("#train-curve");
     const labels = this.labels();
     const series = this.runs.map((run) => run.kind === "single"
-      ? { id: run.id, label: labels.get(run.id), colour: run.colour, returns: run.result.returns }
-      : { id: run.id, label: labels.get(run.id), colour: run.colour, mean: run.mean, low: run.low, high: run.high });
+      ? { id: run.id, label: labels.get(run.id), colour: run.colour, returns: run.result.returns, greedy: run.result.greedy }
+      : { id: run.id, label: labels.get(run.id), colour: run.colour, mean: run.mean, low: run.low, high: run.high, greedy: run.greedy });
     const figure = this.root.querySelector("#train-figure");
     figure.hidden = series.length === 0;
     if (!series.length) return;
@@ -371,12 +425,16 @@ export class Trainer {
       name.textContent = `${run.id}. ${labels.get(run.id)}`;
       const final = document.createElement("span");
       final.className = "run-final";
-      // The training return (exploring) next to what the learned policy earns (greedy).
-      const path = run.kind === "single"
+      // The training return (exploring) next to what the learned policy earns (greedy): the
+      // greedy line's last point, or (no greedy curve) the greedy walk's total.
+      const walked = run.kind === "single"
         ? run.result.rollout.total_reward
         : run.result.runs.reduce((sum, one) => sum + one.path_return, 0) / run.result.runs.length;
-      final.textContent = `final average ${fixed(last, 1)} · learned path ${run.kind === "single" ? formatReward(path) : fixed(path, 1)}`;
-      final.title = "Final average: the training episodes' return, exploration included. Learned path: what the greedy policy earns from the start.";
+      const greedy = (run.kind === "single" ? run.result.greedy : run.greedy)?.returns.at(-1) ?? walked;
+      // Three pieces that each stay on one line, so a phone wraps between them.
+      const pieces = ["at the end:", `${TRAINING_WORDS} ${formatReward(last)} ·`, `${GREEDY_WORDS} ${formatReward(greedy)}`];
+      final.replaceChildren(...pieces.flatMap((text, i) => [...(i ? [" "] : []), Object.assign(document.createElement("span"), { textContent: text })]));
+      final.title = `${TRAINING_WORDS}: the training episodes' return, averaged, exploration included. ${GREEDY_WORDS}: what the greedy policy earns from the start.`;
       if (run.kind === "single") {
         name.type = "button";
         name.setAttribute("aria-pressed", `${run.id === this.shown}`);
@@ -396,7 +454,7 @@ export class Trainer {
         }
         this.drawCurves();
       });
-      item.append(swatch, name, final, remove);
+      item.append(swatch, name, remove, final);
       return item;
     });
     list.replaceChildren(...items);
@@ -479,7 +537,7 @@ export class Trainer {
     if (!run) return;
     const box = this.root.querySelector("#train-compare");
     const walk = this.result.rollout;
-    const robot = `Trained robot: ${formatReward(walk.total_reward)} in ${walk.steps} moves${walk.reached_goal ? " (reached the goal)" : ""}.`;
+    const robot = `Trained robot: ${formatReward(walk.total_reward)} in ${count(walk.steps, "move")} (${this.words.endings[walk.ending] ?? walk.ending}).`;
     // The simulator keys a played design as "design:<name>", like run.mapKey.
     const mine = manualBest(run.mapKey);
     const you = mine === undefined

@@ -72,6 +72,22 @@ export class World {
     return this.action_names.indexOf(name);
   }
 
+  /**
+   * The ways an episode on this world can end before its time limit, as labels of GET
+   * /api/meta's `endings` (`words`): a set such as {"goal", "small_goal"}.
+   */
+  endings(words) {
+    const found = new Set();
+    this.prob.forEach((actions, state) => {
+      if (this.terminal[state]) return;
+      actions.forEach((probs, action) => probs.forEach((p, k) => {
+        const how = ending({ terminated: this.terminated[state][action][k], event: this.event[state][action][k] }, words);
+        if (p > 0 && how) found.add(how);
+      }));
+    });
+    return found;
+  }
+
   /** One move from `state`: samples an outcome by its probability (slippery maps). */
   step(state, action, random = Math.random) {
     const probs = this.prob[state][action];
@@ -97,6 +113,15 @@ export function direction(world, from, to) {
   const b = world.position(to);
   const key = `${b.row - a.row},${b.col - a.col}`;
   return { "-1,0": "up", "1,0": "down", "0,-1": "left", "0,1": "right" }[key] ?? null;
+}
+
+/**
+ * How `outcome` ends the episode, as a label of GET /api/meta's `endings` (`words`), or null
+ * when the episode goes on. The tables name an ending by the event that causes it: the goal,
+ * the small goal and an ending danger cell share their labels with their endings.
+ */
+export function ending(outcome, words) {
+  return outcome.terminated && Object.hasOwn(words.endings, outcome.event) ? outcome.event : null;
 }
 
 /**
